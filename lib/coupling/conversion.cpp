@@ -145,13 +145,18 @@ double ConversionEffect::element_strain(const Model& model, std::size_t e) const
   return std::max(principal, model.mesh.plastic_strain[e]);
 }
 
-bool ConversionEffect::after_step(Model& model, double) {
+std::vector<std::size_t> ConversionEffect::due_elements(const Model& model) const {
   std::vector<std::size_t> due;
   const auto& mesh = model.mesh;
   for (std::size_t e = 0; e < mesh.element_count(); ++e)
     if (interface_[e] >= 0 && !mesh.eroded[e] && !model.coupling.converted[e] &&
         element_strain(model, e) >= threshold_[e])
       due.push_back(e);
+  return due;
+}
+
+bool ConversionEffect::after_step(Model& model, double) {
+  const std::vector<std::size_t> due = due_elements(model);
   if (due.empty()) return false;
   convert(model, due);
   return true;
@@ -291,7 +296,7 @@ void ConversionEffect::convert(Model& model, const std::vector<std::size_t>& ele
       ke_after += kinetic(mass_p, p.velocity[i]);
       seeded.push_back({i, eps_vol, kb, s0, ifc.dem_body});
     }
-    energy_ += ke_before - ke_after + mesh.internal_energy[e];
+    energy_.add(ke_before - ke_after + mesh.internal_energy[e]);
     mesh.internal_energy[e] = 0;
     mesh.stress[e].fill(0.0);
     ++converted_;
@@ -354,8 +359,8 @@ void ConversionEffect::convert(Model& model, const std::vector<std::size_t>& ele
     model.bonds.rest_length.push_back(b.rest_length);
     model.bonds.stiffness.push_back(b.stiffness);
     model.bonds.broken.push_back(0);
-    energy_ -= dem::bond_energy(b.stiffness, b.rest_length, r,
-                                repulsion[static_cast<std::size_t>(p.body[static_cast<std::size_t>(b.i)])]);
+    energy_.add(-dem::bond_energy(b.stiffness, b.rest_length, r,
+                                  repulsion[static_cast<std::size_t>(p.body[static_cast<std::size_t>(b.i)])]));
   }
   if (seeded.empty()) {
     tie_particles(model);
@@ -441,7 +446,7 @@ void ConversionEffect::convert(Model& model, const std::vector<std::size_t>& ele
         mesh.node_force[n] *= keep;
         mesh.node_mass[n] -= w[a] * p.mass[i];
       }
-      energy_ += ke_nodes - kinetic(p.mass[i], p.velocity[i]);
+      energy_.add(ke_nodes - kinetic(p.mass[i], p.velocity[i]));
       c.virtuals.particle.push_back(static_cast<Index>(i));
       c.virtuals.element.push_back(static_cast<Index>(f));
       c.virtuals.xi.push_back(xi);
@@ -475,7 +480,7 @@ void ConversionEffect::convert(Model& model, const std::vector<std::size_t>& ele
       model.bonds.rest_length.push_back(r0);
       model.bonds.stiffness.push_back(s.stiffness);
       model.bonds.broken.push_back(0);
-      energy_ -= dem::bond_energy(s.stiffness, r0, r, repulsion[static_cast<std::size_t>(s.body)]);
+      energy_.add(-dem::bond_energy(s.stiffness, r0, r, repulsion[static_cast<std::size_t>(s.body)]));
     });
   }
   tie_particles(model);
@@ -627,7 +632,7 @@ void ConversionEffect::seed_node_lattice(Model& model, std::size_t e, NodeLattic
           }
       }
 
-  energy_ += ke_before - ke_after + mesh.internal_energy[e];
+  energy_.add(ke_before - ke_after + mesh.internal_energy[e]);
   mesh.internal_energy[e] = 0;
   mesh.stress[e].fill(0.0);
   ++converted_;
@@ -705,13 +710,13 @@ void ConversionEffect::tie_node_lattice(Model& model, const std::vector<std::siz
 }
 
 void ConversionEffect::report(const Model&, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const {
-  terms.push_back({"conversion_energy", energy_, EnergyTerm::Kind::dissipated, std::nullopt});
+  terms.push_back({"conversion_energy", energy_.value(), EnergyTerm::Kind::dissipated, energy_});
   counters.push_back({"converted_elements", static_cast<double>(converted_)});
 }
 
 void ConversionEffect::restore(const std::vector<EnergyTerm>& terms, const std::vector<Counter>& counters) {
   for (const auto& t : terms)
-    if (t.name == "conversion_energy") energy_ = t.value;
+    if (t.name == "conversion_energy") energy_ = t.exact ? *t.exact : ExactSum(t.value);
   for (const auto& n : counters)
     if (n.name == "converted_elements") converted_ = static_cast<std::int64_t>(n.value);
 }

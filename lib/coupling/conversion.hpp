@@ -45,6 +45,11 @@ class ConversionEffect final : public Effect {
   [[nodiscard]] std::string_view name() const override { return "conversion"; }
   void add_forces(Model&) override {}
   bool after_step(Model& model, double dt) override;
+  // A conversion appends particles, bonds and ties anywhere in the model.
+  [[nodiscard]] bool changes_whole_model() const override { return true; }
+  [[nodiscard]] bool change_due(const Model& model) const override { return !due_elements(model).empty(); }
+  // The elements whose strain has reached their conversion strain, ascending.
+  [[nodiscard]] std::vector<std::size_t> due_elements(const Model& model) const;
   void report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const override;
   void restore(const std::vector<EnergyTerm>& terms, const std::vector<Counter>& counters) override;
 
@@ -54,7 +59,7 @@ class ConversionEffect final : public Effect {
   void convert(Model& model, const std::vector<std::size_t>& elements);
 
   [[nodiscard]] std::int64_t converted() const { return converted_; }
-  [[nodiscard]] double energy() const { return energy_; }
+  [[nodiscard]] double energy() const { return energy_.value(); }
 
  private:
   std::vector<std::int32_t> interface_;  // per element: the interface allowing its conversion, -1 none
@@ -67,7 +72,7 @@ class ConversionEffect final : public Effect {
   static void tie_particles(Model& model);
 
   std::vector<std::int32_t> live_;       // per node: live (not eroded, not converted) elements
-  double energy_ = 0;                    // conversion_energy, J
+  ExactSum energy_;                      // conversion_energy, J
   std::int64_t converted_ = 0;
 };
 

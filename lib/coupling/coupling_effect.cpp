@@ -110,10 +110,15 @@ bool CouplingEffect::after_step(Model& model, double) {
 }
 
 void CouplingEffect::report(const Model& model, std::vector<EnergyTerm>&, std::vector<Counter>& counters) const {
+  // The tied particles this process books (all of them in a serial run).
   const auto& c = model.coupling;
-  counters.push_back({"hybrid_points", static_cast<double>(c.hybrid_particle.size())});
-  counters.push_back({"support_particles", static_cast<double>(c.support.size())});
-  counters.push_back({"virtual_particles", static_cast<double>(c.virtuals.size())});
+  auto booked = [this](const std::vector<Index>& particles) {
+    return static_cast<double>(std::count_if(particles.begin(), particles.end(),
+                                             [this](Index i) { return books(static_cast<std::size_t>(i)); }));
+  };
+  counters.push_back({"hybrid_points", booked(c.hybrid_particle)});
+  counters.push_back({"support_particles", booked(c.support.particle)});
+  counters.push_back({"virtual_particles", booked(c.virtuals.particle)});
 }
 
 }  // namespace shard::coupling

@@ -291,11 +291,18 @@ double ContactEffect::stable_dt(const Model& model) const {
 
 void ContactEffect::report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const {
   const auto& p = model.particles;
+  // Particles or bonds appended since the last evaluation (FEM->DEM conversion) are not in
+  // the tables yet: the pairs are those of fresh tables, as the next evaluation builds them.
+  if (inverse_mass_.size() != p.size() || bonds_.bond.size() != 2 * model.bonds.size()) {
+    ContactEffect fresh(model);
+    fresh.set_ledger_scope(ledger_scope());
+    fresh.full_rebuild(model);
+    fresh.report(model, terms, counters);
+    return;
+  }
   ExactSum energy;  // the pairs whose lower-index particle this process books
   std::int64_t touching = 0;
-  // Particles appended since the last rebuild (FEM->DEM conversion) are not in the list yet;
-  // the pairs of the others still are.
-  if (built_at_.size() <= p.size())
+  if (built_at_.size() == p.size())
     for (std::size_t i = 0; i < built_at_.size(); ++i)
       for (std::int32_t e = 0; e < count_[i]; ++e) {
         auto j = static_cast<std::size_t>(list_partner_[i * capacity_ + static_cast<std::size_t>(e)]);

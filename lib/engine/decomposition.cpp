@@ -50,23 +50,39 @@ void take_rows(std::vector<T>& to, const std::vector<T>& from, const std::vector
   for (std::size_t k = 0; k < rows.size(); ++k) to[k] = from[static_cast<std::size_t>(rows[k])];
 }
 
+// Calls f(particle, node) for every node a tied particle follows: a hybrid's node, the eight
+// nodes of the element of a support or virtual particle (a superset of the nodes it has a
+// weight on).
+template <class F>
+void for_each_tie(const Model& model, F f) {
+  const auto& c = model.coupling;
+  for (std::size_t k = 0; k < c.hybrid_particle.size(); ++k) f(c.hybrid_particle[k], c.hybrid_node[k]);
+  for (const SlavedParticles* set : {&c.support, &c.virtuals})
+    for (std::size_t k = 0; k < set->size(); ++k)
+      for (Index a : model.mesh.hex8[static_cast<std::size_t>(set->element[k])]) f(set->particle[k], a);
+}
+
 }  // namespace
 
 Decomposition::Decomposition(const MpiContext& mpi, Model& global, EffectFactory factory, DecompositionOptions options)
     : mpi_(mpi), global_(global), factory_(std::move(factory)), options_(options) {
   const auto& p = global_.particles;
   const auto& mesh = global_.mesh;
-  mesh_ = mesh.node_count() > 0;
+  const bool has_mesh = mesh.node_count() > 0;
   const bool only_masspoints = std::all_of(p.body.begin(), p.body.end(), [&](std::int32_t b) {
     return global_.bodies[static_cast<std::size_t>(b)].method == Method::masspoints;
   });
-  if (!global_.coupling.empty() || global_.masspoints.size() > 0 ||
-      (mesh_ && (!only_masspoints || global_.bonds.size() > 0)))
-    throw InputError("the MPI domain decomposition runs DEM particles, or FEM meshes with debris mass points; this "
-                     "model has coupling interfaces or both DEM particles and FEM nodes (run it on one rank)");
+  coupled_ = has_mesh && (!global_.coupling.empty() || !only_masspoints || global_.bonds.size() > 0);
+  debris_ = has_mesh && !coupled_;
+  if (global_.masspoints.size() > 0 || (coupled_ && p.size() > 0 && std::any_of(p.body.begin(), p.body.end(), [&](std::int32_t b) {
+        return global_.bodies[static_cast<std::size_t>(b)].method == Method::masspoints;
+      })))
+    throw InputError("the MPI domain decomposition runs DEM particles, FEM meshes with debris mass points, or coupled "
+                     "FEM-DEM models without mass points; this model has mass points beside DEM particles or FEM "
+                     "debris (run it on one rank)");
   double r_max = 0;
   for (double r : p.radius) r_max = std::max(r_max, r);
-  if (mesh_) {
+  if (debris_) {
     // Mass points are held by every rank. A rank evaluates the contacts of the points within
     // the window W = R + margin / 2 + s of its slab (R = r_max + 1.5 h, a point's radius plus
     // the extent of a face from its node; s = v_max L0/c0, the most a point travels in a
@@ -95,15 +111,21 @@ Decomposition::Decomposition(const MpiContext& mpi, Model& global, EffectFactory
     // one margin (each moves at most half of it).
     halo_ = 2.0 * r_max + margin_;
   }
-  const auto& points = mesh_ ? mesh.node_position : p.position;
-  if (!points.empty()) {
-    Vec3 lo = points[0], hi = points[0];
+  if (options_.global_simulation)
+    for (const auto& e : options_.global_simulation->effects()) changes_whole_model_ |= e->changes_whole_model();
+  // Slabs along the longest axis of the cut items' extent.
+  bool any = false;
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+  auto extend = [&](const std::vector<Vec3>& points) {
     for (const auto& x : points) {
-      lo = lo.cwiseMin(x);
-      hi = hi.cwiseMax(x);
+      lo = any ? lo.cwiseMin(x) : x;
+      hi = any ? hi.cwiseMax(x) : x;
+      any = true;
     }
-    (hi - lo).maxCoeff(&axis_);
-  }
+  };
+  if (!debris_) extend(p.position);
+  extend(mesh.node_position);
+  if (any) (hi - lo).maxCoeff(&axis_);
   partition();
 }
 
@@ -115,17 +137,20 @@ void Decomposition::partition() {
   const int me = mpi_.rank();
   const auto& gb = global_.bonds;
 
-  // Slabs of equal count along the axis: of the nodes when there is a mesh, else of the
-  // particles (ties broken by index, so every rank computes the same cut from the same global
+  // Slabs of equal count along the axis: of the nodes of a mesh with mass points, of the
+  // particles of a DEM model, of particles and nodes together in a coupled one (ties broken
+  // by index, particles first, so every rank computes the same cut from the same global
   // state). cut_[r] is where slab r begins.
-  const auto& items = mesh_ ? gm.node_position : gp.position;
-  std::vector<std::size_t> order(items.size());
+  std::vector<double> coordinate;
+  if (!debris_)
+    for (const auto& x : gp.position) coordinate.push_back(x[axis_]);
+  const std::size_t first_node = coordinate.size();
+  for (const auto& x : gm.node_position) coordinate.push_back(x[axis_]);
+  std::vector<std::size_t> order(coordinate.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    double xa = items[a][axis_], xb = items[b][axis_];
-    return xa < xb || (xa == xb && a < b);
+    return coordinate[a] < coordinate[b] || (coordinate[a] == coordinate[b] && a < b);
   });
-  std::vector<int>& item_owner = mesh_ ? node_owner_ : owner_;
   owner_.assign(n, 0);
   node_owner_.assign(nodes, 0);
   cut_.assign(ranks, std::numeric_limits<double>::infinity());
@@ -133,8 +158,9 @@ void Decomposition::partition() {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t k = 0; k < order.size(); ++k) {
     auto r = static_cast<int>(k * ranks / order.size());
-    item_owner[order[k]] = r;
-    const double c = items[order[k]][axis_];
+    const std::size_t item = order[k];
+    (item < first_node ? owner_[item] : node_owner_[item - first_node]) = r;
+    const double c = coordinate[item];
     if (r > 0 && cut_[static_cast<std::size_t>(r)] == std::numeric_limits<double>::infinity())
       cut_[static_cast<std::size_t>(r)] = c;
     if (r == me) {
@@ -144,20 +170,43 @@ void Decomposition::partition() {
   }
   slab_lo_ = lo;
   slab_hi_ = hi;
-  if (mesh_) assign_points(gp.position);
+  if (debris_) assign_points(gp.position);
 
-  // Local set: owned, bond partners of owned, everything within the halo, the smallest particle.
+  // The particles and nodes whose forces must be complete here: the owned ones and, in a
+  // coupled model, the nodes an owned tied particle follows and every particle tied to those
+  // nodes (docs/parallel.md, "Coupled models").
+  std::vector<std::uint8_t> complete(n, 0), complete_node(nodes, 0);
+  for (std::size_t i = 0; i < n; ++i) complete[i] = owner_[i] == me ? 1 : 0;
+  for (std::size_t a = 0; a < nodes; ++a) complete_node[a] = node_owner_[a] == me ? 1 : 0;
+  if (coupled_) {
+    for_each_tie(global_, [&](Index i, Index a) {
+      if (owner_[static_cast<std::size_t>(i)] == me) complete_node[static_cast<std::size_t>(a)] = 1;
+    });
+    for_each_tie(global_, [&](Index i, Index a) {
+      if (complete_node[static_cast<std::size_t>(a)]) complete[static_cast<std::size_t>(i)] = 1;
+    });
+  }
+  // Contact partners: every particle within the halo of the complete ones' range on the axis.
+  double reach_lo = std::numeric_limits<double>::infinity(), reach_hi = -reach_lo;
+  for (std::size_t i = 0; i < n; ++i)
+    if (complete[i]) {
+      reach_lo = std::min(reach_lo, gp.position[i][axis_]);
+      reach_hi = std::max(reach_hi, gp.position[i][axis_]);
+    }
+
+  // Local set: complete, bond partners of complete, everything within the halo, the smallest
+  // particle.
   std::vector<std::uint8_t> local(n, 0);
   std::size_t smallest = 0;
   for (std::size_t i = 0; i < n; ++i) {
     double c = gp.position[i][axis_];
-    if (mesh_ || owner_[i] == me || (c >= lo - halo_ && c <= hi + halo_)) local[i] = 1;
+    if (debris_ || complete[i] || (c >= reach_lo - halo_ && c <= reach_hi + halo_)) local[i] = 1;
     if (gp.radius[i] < gp.radius[smallest]) smallest = i;
   }
   if (n > 0) local[smallest] = 1;
   for (std::size_t b = 0; b < gb.size(); ++b) {
     auto i = static_cast<std::size_t>(gb.i[b]), j = static_cast<std::size_t>(gb.j[b]);
-    if (owner_[i] == me || owner_[j] == me) local[i] = local[j] = 1;
+    if (complete[i] || complete[j]) local[i] = local[j] = 1;
   }
   // The bond partners of those (a second ring), so that every particle that acts on an
   // owned one has all its bonds: contact derives a particle's stiffness from its bonds when
@@ -211,7 +260,7 @@ void Decomposition::partition() {
     lb.stiffness[k] = gb.stiffness[b];
     lb.broken[k] = gb.broken[b];
   }
-  const std::vector<Index> node_to_local = partition_mesh(*model);
+  const std::vector<Index> node_to_local = partition_mesh(*model, complete_node, global_to_local);
   // Prescribed velocities on owned particles and nodes only, so that the boundary work is
   // summed once.
   for (const auto& bc : global_.boundary) {
@@ -231,7 +280,7 @@ void Decomposition::partition() {
   for (std::size_t l = 0; l < local_to_global_.size(); ++l) {
     auto g = static_cast<std::size_t>(local_to_global_[l]);
     auto r = static_cast<std::size_t>(owner_[g]);
-    if (owner_[g] == me || mesh_) continue;  // mass points: plan_points()
+    if (owner_[g] == me || debris_) continue;  // mass points: plan_points()
     request[r].push_back(static_cast<std::int64_t>(g));
     receive_[r].push_back(l);
   }
@@ -278,9 +327,14 @@ void Decomposition::partition() {
     local_ = std::move(model);
   Stopwatch effects_clock;
   sim_ = std::make_unique<Simulation>(*local_, factory_(*local_));
-  if (mesh_) plan_points();
+  if (debris_) plan_points();
   sim_->set_halo_exchange([this] { exchange_halo(); });
-  sim_->set_ledger_scope({&owned_flag_, &owned_node_flag_, &owned_element_flag_, mesh_ ? &evaluated_flag_ : nullptr});
+  for (const auto& e : sim_->effects())
+    if (e->changes_whole_model() && !changes_whole_model_)
+      throw RuntimeFailure("effect '" + std::string(e->name()) + "' changes the whole model: the decomposition needs "
+                           "the global model's simulation (DecompositionOptions::global_simulation)");
+  if (changes_whole_model_) sim_->defer_whole_model_changes();
+  sim_->set_ledger_scope({&owned_flag_, &owned_node_flag_, &owned_element_flag_, debris_ ? &evaluated_flag_ : nullptr});
   for (const auto& e : sim_->effects()) e->restore(terms, counters);
   sim_->set_boundary_work(boundary_work);
   // Effects whose time-step bound follows the last force evaluation see the current state;
@@ -292,13 +346,18 @@ void Decomposition::partition() {
     for (std::size_t l : owned_) local_->particles.force[l] = gp.force[static_cast<std::size_t>(local_to_global_[l])];
   if (partitions_ > 0 || (options_.forces_current && gm.node_force.size() == nodes))
     for (std::size_t l : owned_nodes_) local_->mesh.node_force[l] = gm.node_force[static_cast<std::size_t>(node_to_global_[l])];
-  // What the migration watches: the owned particles, or the owned nodes of a mesh with mass
-  // points (a mesh alone has no spatial halo to leave).
+  // What the migration watches: the particles whose contact partners must be local (the
+  // complete ones), or the owned nodes of a mesh with mass points (a mesh alone has no
+  // spatial halo to leave).
   partition_position_.clear();
-  if (!mesh_)
-    for (std::size_t l : owned_) partition_position_.push_back(local_->particles.position[l]);
-  else if (halo_ > 0)
+  watched_.clear();
+  if (!debris_) {
+    for (std::size_t l = 0; l < local_to_global_.size(); ++l)
+      if (complete[static_cast<std::size_t>(local_to_global_[l])]) watched_.push_back(l);
+    for (std::size_t l : watched_) partition_position_.push_back(local_->particles.position[l]);
+  } else if (halo_ > 0) {
     for (std::size_t l : owned_nodes_) partition_position_.push_back(local_->mesh.node_position[l]);
+  }
   ++partitions_;
 }
 
@@ -345,30 +404,42 @@ void Decomposition::plan_points() {
   }
 }
 
-// The mesh part of the local model: the owned nodes, every element that holds one (so an
-// owned node receives all its element forces) with all their nodes, in global order. Every
-// local element is computed from nodes that carry their owners' states, so its stress,
-// erosion and time step are the serial ones; the forces on ghost nodes are incomplete and
-// replaced by the halo exchange. An element is booked by the owner of its first node.
-std::vector<Index> Decomposition::partition_mesh(Model& model) {
+// The mesh part of the local model: the complete nodes (owned, and in a coupled model those
+// an owned tied particle follows), every element that holds one (so such a node receives all
+// its element forces) with all their nodes, in global order; in a coupled model also the
+// element or node of every local tied particle's tie. Every local element is computed from
+// nodes that carry their owners' states, so its stress, erosion and time step are the serial
+// ones; the forces on other ghost nodes are incomplete and replaced by the halo exchange. An
+// element is booked by the owner of its first node.
+std::vector<Index> Decomposition::partition_mesh(Model& model, const std::vector<std::uint8_t>& complete_node,
+                                                 const std::vector<Index>& particle_to_local) {
   const auto& gm = global_.mesh;
   const int me = mpi_.rank();
-  std::vector<std::uint8_t> local(gm.node_count(), 0);
-  std::vector<std::size_t> elements;
+  std::vector<std::uint8_t> local(gm.node_count(), 0), wanted(gm.element_count(), 0);
   // With mass points also every element with a node within the contact halo of the slab.
   auto near_slab = [&](Index a) {
     const double c = gm.node_position[static_cast<std::size_t>(a)][axis_];
-    return halo_ > 0 && c >= slab_lo_ - halo_ && c <= slab_hi_ + halo_;
+    return debris_ && halo_ > 0 && c >= slab_lo_ - halo_ && c <= slab_hi_ + halo_;
   };
   for (std::size_t e = 0; e < gm.element_count(); ++e) {
     const auto& h = gm.hex8[e];
-    if (std::none_of(h.begin(), h.end(), [&](Index a) { return node_owner_[static_cast<std::size_t>(a)] == me || near_slab(a); }))
-      continue;
-    elements.push_back(e);
-    for (Index a : h) local[static_cast<std::size_t>(a)] = 1;
+    wanted[e] = std::any_of(h.begin(), h.end(), [&](Index a) { return complete_node[static_cast<std::size_t>(a)] || near_slab(a); });
   }
+  const auto& gc = global_.coupling;
+  auto is_local = [&](Index i) { return particle_to_local[static_cast<std::size_t>(i)] != none; };
+  for (std::size_t k = 0; k < gc.hybrid_particle.size(); ++k)
+    if (is_local(gc.hybrid_particle[k])) local[static_cast<std::size_t>(gc.hybrid_node[k])] = 1;
+  for (const SlavedParticles* set : {&gc.support, &gc.virtuals})
+    for (std::size_t k = 0; k < set->size(); ++k)
+      if (is_local(set->particle[k])) wanted[static_cast<std::size_t>(set->element[k])] = 1;
+  std::vector<std::size_t> elements;
+  for (std::size_t e = 0; e < gm.element_count(); ++e)
+    if (wanted[e]) {
+      elements.push_back(e);
+      for (Index a : gm.hex8[e]) local[static_cast<std::size_t>(a)] = 1;
+    }
   for (std::size_t a = 0; a < gm.node_count(); ++a)
-    if (node_owner_[a] == me) local[a] = 1;
+    if (complete_node[a]) local[a] = 1;
   std::vector<Index> node_to_local(gm.node_count(), none);
   node_to_global_.clear();
   for (std::size_t a = 0; a < gm.node_count(); ++a)
@@ -416,6 +487,28 @@ std::vector<Index> Decomposition::partition_mesh(Model& model) {
     lm.contact_pair.push_back({point, e * 6 + slot % 6});
     lm.contact_offset.push_back(gm.contact_offset[k]);
   }
+  // The ties of the local particles, in global order (the coupling sums a node's terms in
+  // that order); their elements and nodes are local (above).
+  auto& lc = model.coupling;
+  lc.interfaces = gc.interfaces;
+  lc.revision = gc.revision;
+  auto to_local = [](const std::vector<Index>& map, Index g) { return map[static_cast<std::size_t>(g)]; };
+  for (std::size_t k = 0; k < gc.hybrid_particle.size(); ++k) {
+    if (!is_local(gc.hybrid_particle[k])) continue;
+    lc.hybrid_particle.push_back(to_local(particle_to_local, gc.hybrid_particle[k]));
+    lc.hybrid_node.push_back(to_local(node_to_local, gc.hybrid_node[k]));
+    lc.hybrid_interface.push_back(gc.hybrid_interface[k]);
+  }
+  for (auto [from, to] : {std::pair{&gc.support, &lc.support}, std::pair{&gc.virtuals, &lc.virtuals}})
+    for (std::size_t k = 0; k < from->size(); ++k) {
+      if (!is_local(from->particle[k])) continue;
+      to->particle.push_back(to_local(particle_to_local, from->particle[k]));
+      to->element.push_back(to_local(element_to_local, from->element[k]));
+      to->xi.push_back(from->xi[k]);
+      to->interface.push_back(from->interface[k]);
+    }
+  if (gc.node_reference.size() == gm.node_count()) take_rows(lc.node_reference, gc.node_reference, node_to_global_);
+  if (gc.converted.size() == gm.element_count()) take_rows(lc.converted, gc.converted, element_to_global_);
   return node_to_local;
 }
 
@@ -457,9 +550,9 @@ void Decomposition::exchange_halo() {
 
 double Decomposition::largest_displacement_squared() const {
   double d2 = 0;
-  if (!mesh_) {
-    for (std::size_t k = 0; k < owned_.size(); ++k)
-      d2 = std::max(d2, (local_->particles.position[owned_[k]] - partition_position_[k]).squaredNorm());
+  if (!debris_) {
+    for (std::size_t k = 0; k < watched_.size(); ++k)
+      d2 = std::max(d2, (local_->particles.position[watched_[k]] - partition_position_[k]).squaredNorm());
     return d2;
   }
   if (partition_position_.empty()) return d2;
@@ -569,6 +662,11 @@ void Decomposition::migrate() {
 // One reduction per step: the stable step (minimum) and, negated, the largest displacement
 // since the partition (maximum), which decides the migration before the coming step.
 double Decomposition::stable_dt() const {
+  if (held_stable_dt_ > 0) {  // the step after a whole-model change, as Simulation::stable_dt
+    migrate_next_ = false;
+    migration_known_at_ = local_->step;
+    return held_stable_dt_;
+  }
   auto reduced = mpi_.min(std::vector<double>{sim_->stable_dt(), -largest_displacement_squared()});
   migrate_next_ = -reduced[1] > 0.25 * margin_ * margin_;
   migration_known_at_ = local_->step;
@@ -585,12 +683,31 @@ void Decomposition::apply_prescribed_velocities() {
 }
 
 void Decomposition::step(double dt) {
+  held_stable_dt_ = 0;
   if (needs_migration()) migrate();
-  if (mesh_ && local_->particles.size() > 0) {
+  if (debris_ && local_->particles.size() > 0) {
     assign_points(local_->particles.position);
     plan_points();
   }
   sim_->step(dt);
+  if (changes_whole_model_ && mpi_.max(sim_->whole_model_change_due() ? 1 : 0) > 0) change_whole_model(dt);
+}
+
+// A change due on any rank is made on the whole model: every rank gathers all owned states
+// into its global model, whose own effects (those of the serial simulation of it) make the
+// change from the serial state, bit for bit as a serial run does, and the slabs are cut
+// again. The next step takes the stable step found before the change, as in Simulation::step.
+void Decomposition::change_whole_model(double dt) {
+  const double before = stable_dt();
+  ScopedTimer timer(partition_seconds_);
+  {
+    ScopedTimer gather_timer(migration_gather_seconds_);
+    unpack_into_global(collect(pack_owned(), true));
+  }
+  options_.global_simulation->change_whole_model(dt);
+  partition();
+  held_stable_dt_ = before;
+  ++whole_model_changes_;
 }
 
 void Decomposition::gather() { gather(pack_owned()); }
@@ -602,6 +719,21 @@ void Decomposition::gather(const Snapshot& mine) {
 
 Ledger Decomposition::ledger() const {
   Ledger l = sim_->ledger();
+  // The terms of whole-model changes are those of the global model's effects, which made
+  // them: the same on every rank, so root contributes them and the others zero.
+  if (changes_whole_model_) {
+    std::vector<EnergyTerm> terms;
+    std::vector<Counter> counters;
+    for (const auto& e : options_.global_simulation->effects())
+      if (e->changes_whole_model()) e->report(global_, terms, counters);
+    const bool root = mpi_.is_root();
+    for (auto& t : l.terms)
+      for (const auto& g : terms)
+        if (t.name == g.name) t = root ? g : EnergyTerm(g.name, 0.0, g.kind, ExactSum());
+    for (auto& c : l.counters)
+      for (const auto& g : counters)
+        if (c.name == g.name) c = root ? g : Counter{g.name, 0.0, g.exact ? std::optional<ExactSum>(ExactSum()) : std::nullopt};
+  }
   // One reduction: the words of every exact sum, then the counters (integers).
   std::vector<std::int64_t> words;
   auto put = [&words](const ExactSum& s) {

@@ -4,8 +4,11 @@
 // its nodes, ghosts updated by the same halo exchange; the topology is fixed, so a mesh alone
 // never migrates. Debris mass points are held by every rank and owned by the slab that holds
 // them; the local mesh then also reaches their contact halo, and the state is gathered and cut
-// again when a node of a live element has moved half the margin. What follows describes
-// particles.
+// again when a node of a live element has moved half the margin. A coupled model (particles
+// and nodes, tied) is cut with particles and nodes together; a rank also computes completely
+// the nodes its owned tied particles follow and the particles tied to those nodes, and every
+// conversion is made on the gathered global model by every rank alike (docs/parallel.md,
+// "Coupled models"). What follows describes particles.
 //
 // The model is cut into slabs along the longest axis of its extent, with equal particle
 // counts. Each rank advances a local model: the particles it owns plus ghost copies of every
@@ -49,6 +52,10 @@ struct DecompositionOptions {
   // The global model's forces are those of its state (a restart): the owned particles keep
   // them instead of a fresh evaluation.
   bool forces_current = false;
+  // The serial simulation of the global model: its effects that change the whole model
+  // (Effect::changes_whole_model: conversion) make those changes on the gathered state.
+  // Required when the local effects include such an effect.
+  Simulation* global_simulation = nullptr;
 };
 
 class Decomposition {
@@ -122,6 +129,8 @@ class Decomposition {
   [[nodiscard]] std::size_t owned() const { return owned_.size(); }
   [[nodiscard]] std::size_t ghosts() const { return local_->particles.size() - owned_.size(); }
   [[nodiscard]] std::int64_t partitions() const { return partitions_; }
+  // Whole-model changes made on the gathered state (each followed by a partition).
+  [[nodiscard]] std::int64_t whole_model_changes() const { return whole_model_changes_; }
   // Wall time of this rank in migrations (gather and new partition) and halo exchanges (s).
   [[nodiscard]] double partition_seconds() const { return partition_seconds_; }
   [[nodiscard]] double halo_seconds() const { return halo_seconds_; }
@@ -138,7 +147,10 @@ class Decomposition {
   [[nodiscard]] Snapshot pack_owned() const;
   void unpack_into_global(const Snapshot& all);  // the concatenation over ranks
   [[nodiscard]] Snapshot collect(const Snapshot& mine, bool all) const;
-  std::vector<Index> partition_mesh(Model& model);  // returns global node -> local node
+  // The mesh and the ties of the local model; returns global node -> local node.
+  std::vector<Index> partition_mesh(Model& model, const std::vector<std::uint8_t>& complete_node,
+                                    const std::vector<Index>& particle_to_local);
+  void change_whole_model(double dt);
   void mark_owned(const std::vector<Index>& to_global, const std::vector<int>& owner, std::vector<std::size_t>& owned,
                   std::vector<std::uint8_t>& flag) const;
   void assign_points(const std::vector<Vec3>& position);  // owner_ of the mass points from cut_
@@ -156,7 +168,12 @@ class Decomposition {
   DecompositionOptions options_;
   int axis_ = 0;
   double margin_ = 0, halo_ = 0;
-  bool mesh_ = false;                         // the model has a mesh (slabs of nodes; particles are mass points)
+  bool debris_ = false;                       // a mesh whose particles are mass points (slabs of nodes)
+  bool coupled_ = false;                      // a mesh and DEM particles (slabs of both, ties)
+  bool changes_whole_model_ = false;          // an effect changes the whole model (conversion)
+  double held_stable_dt_ = 0;                 // > 0: the stable step found before this step's whole-model change
+  std::int64_t whole_model_changes_ = 0;
+  std::vector<std::size_t> watched_;          // local particles whose displacement triggers a migration
   std::vector<double> cut_;                   // per rank: where its slab begins on the axis
   double slab_lo_ = 0, slab_hi_ = 0;          // range of this rank's owned items on the axis
   double window_ = 0;                         // mass points within it of the slab are evaluated here

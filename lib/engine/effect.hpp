@@ -71,6 +71,15 @@ class Effect {
   // is recomputed).
   virtual bool after_step(Model&, double /*dt*/) { return false; }
 
+  // An effect whose after_step changes the model as a whole (conversion appends particles,
+  // bonds and ties wherever elements fail) says so here, and whether such a change is due at
+  // the current state. A simulation applies it after every other effect's after_step, and the
+  // next step takes the stable step found before the change; a decomposed run asks every rank
+  // whether a change is due on its local model and makes it on the gathered global model
+  // (engine/decomposition.hpp).
+  [[nodiscard]] virtual bool changes_whole_model() const { return false; }
+  [[nodiscard]] virtual bool change_due(const Model&) const { return false; }
+
   // Energies and counters for the ledger, evaluated at the current state.
   virtual void report(const Model&, std::vector<EnergyTerm>&, std::vector<Counter>&) const {}
 

@@ -30,6 +30,7 @@ Simulation::Simulation(Model& model, std::vector<std::unique_ptr<Effect>> effect
 }
 
 double Simulation::stable_dt() const {
+  if (held_stable_dt_ > 0) return held_stable_dt_;
   double dt = std::numeric_limits<double>::infinity();
   for (const auto& e : effects_) dt = std::min(dt, e->stable_dt(model_));
   return dt;
@@ -146,8 +147,30 @@ bool Simulation::step(double dt) {
   add_constraint_work(0.5 * dt);
   model_.time += dt;
   ++model_.step;
+  held_stable_dt_ = 0;
   bool changed = false;
   for (std::size_t k = 0; k < effects_.size(); ++k) {
+    if (effects_[k]->changes_whole_model()) continue;
+    ScopedTimer timer(timings_[k].seconds);
+    changed = effects_[k]->after_step(model_, dt) || changed;
+  }
+  if (!defer_whole_model_ && whole_model_change_due()) {
+    held_stable_dt_ = stable_dt();
+    changed = change_whole_model(dt) || changed;
+  }
+  return changed;
+}
+
+bool Simulation::whole_model_change_due() const {
+  for (const auto& e : effects_)
+    if (e->changes_whole_model() && e->change_due(model_)) return true;
+  return false;
+}
+
+bool Simulation::change_whole_model(double dt) {
+  bool changed = false;
+  for (std::size_t k = 0; k < effects_.size(); ++k) {
+    if (!effects_[k]->changes_whole_model()) continue;
     ScopedTimer timer(timings_[k].seconds);
     changed = effects_[k]->after_step(model_, dt) || changed;
   }

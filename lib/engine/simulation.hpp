@@ -41,7 +41,9 @@ class Simulation {
  public:
   Simulation(Model& model, std::vector<std::unique_ptr<Effect>> effects);
 
-  // Stable time step of the active effects, min over effects (s), without the safety factor.
+  // Stable time step of the active effects, min over effects (s), without the safety factor;
+  // after a step that changed the whole model, the one found before the change (the effects
+  // see new particles and bonds only at their next force evaluation).
   [[nodiscard]] double stable_dt() const;
   // choose_time_step of this model's run settings and stable_dt.
   [[nodiscard]] double choose_dt() const { return choose_time_step(model_.run, stable_dt()); }
@@ -51,6 +53,14 @@ class Simulation {
   // One velocity-Verlet step of length dt; forces must be current (compute_forces once first).
   // Returns true if an effect changed the topology (the caller should recompute dt).
   bool step(double dt);
+
+  // Whole-model changes (Effect::changes_whole_model): whether one is due at the current
+  // state, and making them (returns true if the model changed). A simulation that defers them
+  // (the local model of a decomposed run) leaves them out of step(); the decomposition makes
+  // them on the global model.
+  [[nodiscard]] bool whole_model_change_due() const;
+  bool change_whole_model(double dt);
+  void defer_whole_model_changes() { defer_whole_model_ = true; }
 
   // Sets every prescribed velocity component (done after each kick; runners call it once
   // before the first step so that the initial state already satisfies the constraints).
@@ -91,6 +101,8 @@ class Simulation {
   RankScope scope_;
   std::function<void()> halo_exchange_;
   std::vector<Vec3> saved_position_;  // kick_drift: prescribed particles and nodes before the drift
+  bool defer_whole_model_ = false;
+  double held_stable_dt_ = 0;          // > 0: the stable step found before this step's whole-model change
 };
 
 }  // namespace shard

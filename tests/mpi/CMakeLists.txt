@@ -32,3 +32,4 @@ endfunction()
 
 shard_tool_ranks_test(mpi_impact_ranks SOURCES impact_ranks.cpp TOOLS shard-impact shard-discretize)
 shard_tool_ranks_test(mpi_plate_ranks SOURCES plate_ranks.cpp TOOLS shard-plate shard-discretize)
+shard_tool_ranks_test(mpi_couple_ranks SOURCES couple_ranks.cpp TOOLS shard-couple shard-discretize)

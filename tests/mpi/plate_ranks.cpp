@@ -30,26 +30,10 @@ void expect_same_plate(const fs::path& a_path, const fs::path& b_path) {
   expect_same_history(a, b);
 }
 
-// The three runs of a case: one rank with a checkpoint, two ranks, two ranks from the
-// one-rank checkpoint; returns the three outputs.
-std::array<fs::path, 3> run_on_one_and_two_ranks(const std::string& name, const std::string& arguments,
-                                                 const std::string& checkpoint_every) {
-  auto one = scratch(name + "1.h5"), two = scratch(name + "2.h5"), again = scratch(name + "-restart2.h5");
-  auto plate = (tools / "shard-plate").string() + " --quiet " + arguments;
-  EXPECT_EQ(run(mpirun(1) + plate + " -o " + one.string() + " --checkpoint-every '" + checkpoint_every + "'", name + "1.txt"), 0)
-      << read_text(scratch(name + "1.txt"));
-  EXPECT_EQ(run(mpirun(2) + plate + " -o " + two.string(), name + "2.txt"), 0) << read_text(scratch(name + "2.txt"));
-  auto checkpoint = scratch(name + "1.checkpoint.h5");
-  EXPECT_TRUE(fs::exists(checkpoint));
-  EXPECT_EQ(run(mpirun(2) + plate + " --restart " + checkpoint.string() + " -o " + again.string(), name + "3.txt"), 0)
-      << read_text(scratch(name + "3.txt"));
-  return {one, two, again};
-}
-
 TEST(PlateRanks, OneAndTwoRanksWriteTheSamePlate) {
   auto model = scratch("plate-model.h5");
   ASSERT_EQ(run((tools / "shard-discretize").string() + " tests/data/mpi_plate.yaml --quiet -o " + model.string()), 0);
-  auto [one, two, again] = run_on_one_and_two_ranks("plate", model.string(), "0.6 us");
+  auto [one, two, again] = run_on_one_and_two_ranks("shard-plate", "plate", model.string(), "0.6 us");
   {
     auto f = io::open_shard_file(two);
     EXPECT_EQ(f.attr_int("/run", "ranks"), 2);
@@ -100,7 +84,7 @@ TEST(PlateRanks, DebrisAcrossTheSlabBoundaryGivesTheSamePlate) {
     io::write_header(f, {"fragments", "plate_ranks", {}}, "");
     io::write_model(f, cloud);
   }
-  auto [one, two, again] = run_on_one_and_two_ranks("debris", model.string() + " --debris " + debris.string(), "0.25 us");
+  auto [one, two, again] = run_on_one_and_two_ranks("shard-plate", "debris", model.string() + " --debris " + debris.string(), "0.25 us");
   {
     auto f = io::open_shard_file(two);
     EXPECT_EQ(f.attr_int("/run", "ranks"), 2);

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <array>
 #include <iterator>
 #include <string>
 #include <vector>
@@ -77,6 +78,23 @@ inline void expect_same_history(const h5::File& a, const h5::File& b) {
     expect_same_datasets<double>(a, b, {g + "/time"});
     expect_same_datasets<Vec3>(a, b, {g + "/position", g + "/velocity"});
   }
+}
+
+// The three runs of a case of `tool`: one rank with a checkpoint every `checkpoint_every`,
+// two ranks, two ranks from the one-rank checkpoint; returns the three outputs.
+inline std::array<fs::path, 3> run_on_one_and_two_ranks(const std::string& tool, const std::string& name,
+                                                        const std::string& arguments,
+                                                        const std::string& checkpoint_every) {
+  auto one = scratch(name + "1.h5"), two = scratch(name + "2.h5"), again = scratch(name + "-restart2.h5");
+  auto command = (tools / tool).string() + " --quiet " + arguments;
+  EXPECT_EQ(run(mpirun(1) + command + " -o " + one.string() + " --checkpoint-every '" + checkpoint_every + "'", name + "1.txt"), 0)
+      << read_text(scratch(name + "1.txt"));
+  EXPECT_EQ(run(mpirun(2) + command + " -o " + two.string(), name + "2.txt"), 0) << read_text(scratch(name + "2.txt"));
+  auto checkpoint = scratch(name + "1.checkpoint.h5");
+  EXPECT_TRUE(fs::exists(checkpoint));
+  EXPECT_EQ(run(mpirun(2) + command + " --restart " + checkpoint.string() + " -o " + again.string(), name + "3.txt"), 0)
+      << read_text(scratch(name + "3.txt"));
+  return {one, two, again};
 }
 
 }  // namespace shard::mpitest

@@ -14,13 +14,15 @@
 
 namespace shard::cli {
 
-// The decomposition of `model` (the runner's global model, restored if `restart`) over the
-// ranks, with local effects from the same effect names; null on one rank.
-inline std::unique_ptr<Decomposition> distribute(const MpiContext& mpi, Runner& runner, Model& model,
+// The decomposition of `sim`'s model (the runner's global model, restored if `restart`) over
+// the ranks, with local effects from the same effect names; null on one rank.
+inline std::unique_ptr<Decomposition> distribute(const MpiContext& mpi, Runner& runner, Simulation& sim,
                                                  const std::vector<std::string>& names, bool restart) {
   if (mpi.size() == 1) return nullptr;
+  Model& model = sim.model();
   DecompositionOptions options;
   options.forces_current = restart;
+  options.global_simulation = &sim;
   auto decomposition = std::make_unique<Decomposition>(
       mpi, model, [names](Model& m) { return create_effects(m, names); }, options);
   runner.distribute(*decomposition, mpi);

@@ -30,8 +30,8 @@ int main(int argc, char** argv) {
   cli::add_common(app, common, "shard-couple");
   if (auto done = cli::parse(app, argc, argv)) return *done;
 
-  // As shard-impact: an instability is found by all ranks together; any other failure (a
-  // coupled model under MPI is refused, docs/parallel.md) stops every rank.
+  // As shard-impact: an instability is found by all ranks together; any other failure stops
+  // every rank (docs/parallel.md, "Coupled models").
   auto abort_ranks = [&mpi](int code) {
     if (mpi.size() > 1 && code != static_cast<int>(ExitCode::instability)) mpi.abort(code);
   };
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     Runner runner(sim, options);
     if (!run.restart.empty()) runner.restore(file);
     file.close();
-    auto decomposition = cli::distribute(mpi, runner, model, names, !run.restart.empty());
+    auto decomposition = cli::distribute(mpi, runner, sim, names, !run.restart.empty());
     log::info(std::to_string(model.particles.size()) + " particles, " + std::to_string(model.bonds.size()) +
               " bonds, " + std::to_string(model.mesh.element_count()) + " elements, " +
               std::to_string(model.coupling.hybrid_particle.size() + model.coupling.support.size() +

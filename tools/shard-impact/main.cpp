@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
     Runner runner(sim, options);
     if (!run.restart.empty()) runner.restore(file);
     file.close();
-    auto decomposition = cli::distribute(mpi, runner, model, names, !run.restart.empty());
+    auto decomposition = cli::distribute(mpi, runner, sim, names, !run.restart.empty());
     std::ostringstream what;
     what << model.particles.size() << " particles, " << model.bonds.size() << " bonds; t = " << model.time << " s -> "
          << options.t_end << " s";

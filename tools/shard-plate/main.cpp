@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
     Runner runner(sim, options);
     if (restart_file) runner.restore(*restart_file);
     restart_file.reset();
-    auto decomposition = cli::distribute(mpi, runner, model, names, !run.restart.empty());
+    auto decomposition = cli::distribute(mpi, runner, sim, names, !run.restart.empty());
     log::info(std::to_string(model.mesh.element_count()) + " elements, " + std::to_string(model.particles.size()) +
               " mass points; t = " + std::to_string(model.time) + " s -> " + std::to_string(options.t_end) + " s");
     try {

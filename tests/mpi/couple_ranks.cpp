@@ -1,0 +1,88 @@
+// shard-couple on 1 and 2 ranks (docs/parallel.md, "Coupled models"): the block of
+// tests/data/mpi_couple.yaml, hit on the centre line where the slabs meet, so that ties,
+// bonds, contacts and on-the-fly conversions cross the rank boundary, for each coupling
+// variant. `mpirun -np 1` and `-np 2` must write the same file bit for bit (particles, bonds,
+// nodes, element state, the coupling sets, /history, tracers), and so must a 2-rank restart
+// from a 1-rank checkpoint. No tolerance: the decomposition changes which rank evaluates a
+// particle, node or element, never the floating-point operations or their order, and every
+// conversion is made by every rank on the same gathered state.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "tool_runs.hpp"
+
+using namespace shard;
+using namespace shard::mpitest;
+
+namespace {
+
+struct Case {
+  std::string name, settings;
+};
+
+class CoupleRanks : public ::testing::TestWithParam<Case> {};
+
+void expect_same_coupled(const fs::path& a_path, const fs::path& b_path) {
+  auto a = io::open_shard_file(a_path);
+  auto b = io::open_shard_file(b_path);
+  expect_same_datasets<Vec3>(a, b, {"/particles/position", "/particles/velocity", "/mesh/node_position",
+                                    "/mesh/node_velocity", "/coupling/support/xi", "/coupling/virtual/xi"});
+  expect_same_datasets<double>(a, b, {"/particles/mass", "/bonds/rest_length", "/bonds/stiffness", "/mesh/node_mass",
+                                      "/mesh/plastic_strain", "/mesh/internal_energy"});
+  expect_same_datasets<Index>(a, b, {"/bonds/i", "/bonds/j", "/coupling/hybrid/particle", "/coupling/hybrid/node",
+                                     "/coupling/support/particle", "/coupling/support/element",
+                                     "/coupling/virtual/particle", "/coupling/virtual/element"});
+  expect_same_datasets<std::uint8_t>(a, b, {"/bonds/broken", "/mesh/eroded", "/coupling/converted"});
+  expect_same_datasets<std::array<double, 6>>(a, b, {"/mesh/stress"});
+  expect_same_history(a, b);
+}
+
+TEST_P(CoupleRanks, OneAndTwoRanksWriteTheSameModel) {
+  const Case& c = GetParam();
+  auto model = scratch(c.name + "-model.h5");
+  ASSERT_EQ(run((tools / "shard-discretize").string() + " tests/data/mpi_couple.yaml --quiet " + c.settings + " -o " +
+                model.string()),
+            0);
+  // The first cut: the median x of particles and nodes (the slabs of equal count).
+  double cut = 0;
+  {
+    Model m = io::read_model(io::open_shard_file(model));
+    std::vector<double> x;
+    for (const auto& p : m.particles.position) x.push_back(p[0]);
+    for (const auto& p : m.mesh.node_position) x.push_back(p[0]);
+    std::sort(x.begin(), x.end());
+    cut = x[x.size() / 2];
+  }
+  auto [one, two, again] = run_on_one_and_two_ranks("shard-couple", c.name, model.string(), "0.15 us");
+  {
+    // The case exercises what crosses the rank boundary (else it proves little): elements
+    // convert on both sides of the cut, and particles stay tied to the FEM.
+    auto f = io::open_shard_file(two);
+    EXPECT_EQ(f.attr_int("/run", "ranks"), 2);
+    Model m = io::read_model(f);
+    int left = 0, right = 0;
+    for (std::size_t e = 0; e < m.coupling.converted.size(); ++e) {
+      if (!m.coupling.converted[e]) continue;
+      double x = 0;
+      for (Index a : m.mesh.hex8[e]) x += 0.125 * m.coupling.node_reference[static_cast<std::size_t>(a)][0];
+      (x < cut ? left : right) += 1;
+    }
+    EXPECT_GT(left, 8) << "cut at x = " << cut;
+    EXPECT_GT(right, 8) << "cut at x = " << cut;
+    EXPECT_GT(m.coupling.hybrid_particle.size() + m.coupling.support.size() + m.coupling.virtuals.size(), 100u);
+  }
+  expect_same_coupled(one, two);
+  expect_same_coupled(one, again);
+  fs::remove_all(model.parent_path());
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, CoupleRanks,
+                         ::testing::Values(Case{"c", ""}, Case{"b", "--set variant=b"},
+                                           Case{"a", "--set variant=a --set s=0.1mm --set seeds=1"}),
+                         [](const auto& variant) { return variant.param.name; });
+
+}  // namespace
