@@ -327,7 +327,15 @@ double Runner::next_dt() {
   std::ostringstream msg;
   msg << "numerical instability at step " << stepping.step << ", t = " << stepping.time << " s: " << what << " ("
       << culprit << ")";
-  // Back to the last state that passed the checks, and keep it for inspection.
+  // Back to the last state that passed the checks, and keep it for inspection, unless a
+  // conversion has appended particles or bonds since (the state would not fit the model).
+  const bool fits = model.particles.size() == good_particles_ && model.bonds.size() == good_bonds_;
+  if (have_good_ && !fits) {
+    msg << "; no last good state written: elements converted into particles since the last check at step "
+        << good_step_;
+    if (mpi_) mpi_->barrier();
+    throw InstabilityError(msg.str());
+  }
   if (have_good_) {
     if (parallel_) {
       parallel_->gather(good_snapshot_);
@@ -439,6 +447,8 @@ void Runner::check_state() {
     good_broken_ = model.bonds.broken;
   }
   have_good_ = true;
+  good_particles_ = sim_.model().particles.size();  // the global model's, on every rank
+  good_bonds_ = sim_.model().bonds.size();
   good_time_ = model.time;
   good_step_ = model.step;
 }

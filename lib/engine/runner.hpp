@@ -126,6 +126,7 @@ class Runner {
   Decomposition::Snapshot good_snapshot_;  // MPI: each rank's part of the last good state
   Ledger good_ledger_;
   bool have_good_ = false;
+  std::size_t good_particles_ = 0, good_bonds_ = 0;  // the model's size at the last good state
   double good_time_ = 0;
   std::int64_t good_step_ = 0;
   Stopwatch clock_;                     // wall time of this invocation
