@@ -316,8 +316,7 @@ void Decomposition::partition() {
     terms = l.terms;
     counters = l.counters;
     boundary_work = sim_->boundary_work_sum();
-    auto t = timings();
-    past_timings_ = t;
+    past_timings_ = local_timings();
   }
   // The local model object stays the same across partitions (callers hold references).
   sim_.reset();
@@ -863,9 +862,20 @@ std::pair<Vec3, Vec3> Decomposition::node_state(std::int64_t global) const {
   return state_of(mpi_, global, node_owner_, node_to_global_, local_->mesh.node_position, local_->mesh.node_velocity);
 }
 
-std::vector<EffectTiming> Decomposition::timings() const {
+std::vector<EffectTiming> Decomposition::local_timings() const {
   std::vector<EffectTiming> out = sim_->timings();
   for (std::size_t k = 0; k < out.size() && k < past_timings_.size(); ++k) out[k].seconds += past_timings_[k].seconds;
+  return out;
+}
+
+std::vector<EffectTiming> Decomposition::timings() const {
+  std::vector<EffectTiming> out = local_timings();
+  // The whole-model changes are timed by the global model's simulation (the same effect table).
+  if (changes_whole_model_) {
+    const auto& global = options_.global_simulation->timings();
+    for (std::size_t k = 0; k < out.size() && k < global.size(); ++k)
+      if (options_.global_simulation->effects()[k]->changes_whole_model()) out[k].seconds += global[k].seconds;
+  }
   return out;
 }
 

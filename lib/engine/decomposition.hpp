@@ -145,6 +145,7 @@ class Decomposition {
  private:
   static constexpr std::size_t element_state_size = 9;
   [[nodiscard]] Snapshot pack_owned() const;
+  [[nodiscard]] std::vector<EffectTiming> local_timings() const;  // of the local simulations
   void unpack_into_global(const Snapshot& all);  // the concatenation over ranks
   [[nodiscard]] Snapshot collect(const Snapshot& mine, bool all) const;
   // The mesh and the ties of the local model; returns global node -> local node.
