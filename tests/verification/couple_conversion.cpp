@@ -302,8 +302,10 @@ TEST_P(ConversionPerVariant, ManyElementsConvertInOneStep) {
 // criteria of the wave test (5 %), at h = 0.12 and 0.06 mm. The echo there (the slab's and
 // the interface's together): (a) and (b) within the interface tests' 1 % at both h (measured
 // 0.3 % at most); (c), whose conversion ties are virtual particles in the live neighbours with
-// bonds by distance (its lateral faces symmetry planes as in its wave test), +1.1 to +1.2 % at
-// h = 0.12 mm, bounded at 2 %, and less than half of that at h = 0.06 mm.
+// bonds by distance (its lateral faces symmetry planes as in its wave test), measured +1.24 % at
+// h = 0.12 mm, bounded at 2 %, and less than half of that at h = 0.06 mm: the wave crosses two
+// (c) ties, each stiffer than the span it bridges, which the ab initio test sees only in
+// reflection (docs/coupling.md, Limits).
 TEST_P(ConversionPerVariant, ConvertedSlabPassesTheWave) {
   const CouplingVariant variant = GetParam();
   std::vector<double> echoes;
