@@ -113,20 +113,42 @@ Decomposition::Decomposition(const MpiContext& mpi, Model& global, EffectFactory
   }
   if (options_.global_simulation)
     for (const auto& e : options_.global_simulation->effects()) changes_whole_model_ |= e->changes_whole_model();
-  // Slabs along the longest axis of the cut items' extent.
-  bool any = false;
-  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
-  auto extend = [&](const std::vector<Vec3>& points) {
-    for (const auto& x : points) {
-      lo = any ? lo.cwiseMin(x) : x;
-      hi = any ? hi.cwiseMax(x) : x;
-      any = true;
-    }
-  };
-  if (!debris_) extend(p.position);
-  extend(mesh.node_position);
-  if (any) (hi - lo).maxCoeff(&axis_);
+  axis_ = slab_axis(debris_ ? std::vector<Vec3>{} : p.position, mesh.node_position);
   partition();
+}
+
+// The axis of the slabs: the one whose equal-count cuts have the fewest items within the halo
+// of a cut (the ghosts to hold and exchange), ties to the longest extent. For a uniform block
+// that is its longest axis; a model with a thin dense layer (a DEM layer on an FEM block, a
+// plate) is cut across the layer rather than through it.
+int Decomposition::slab_axis(const std::vector<Vec3>& particles, const std::vector<Vec3>& nodes) const {
+  const auto ranks = static_cast<std::size_t>(mpi_.size());
+  const std::size_t count = particles.size() + nodes.size();
+  if (count == 0) return 0;
+  int best = 0;
+  std::size_t best_ghosts = 0;
+  double best_extent = 0;
+  std::vector<double> c(count);
+  for (int axis = 0; axis < 3; ++axis) {
+    for (std::size_t k = 0; k < particles.size(); ++k) c[k] = particles[k][axis];
+    for (std::size_t k = 0; k < nodes.size(); ++k) c[particles.size() + k] = nodes[k][axis];
+    std::sort(c.begin(), c.end());
+    const double extent = c.back() - c.front();
+    // A mesh alone has no spatial halo: then the nodes on the cut planes rank the axes.
+    const double width = halo_ > 0 ? halo_ : 0.0;
+    std::size_t ghosts = 0;
+    for (std::size_t r = 1; r < ranks; ++r) {
+      const double cut = c[r * count / ranks];
+      ghosts += static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), cut + width) -
+                                         std::lower_bound(c.begin(), c.end(), cut - width));
+    }
+    if (axis == 0 || ghosts < best_ghosts || (ghosts == best_ghosts && extent > best_extent)) {
+      best = axis;
+      best_ghosts = ghosts;
+      best_extent = extent;
+    }
+  }
+  return best;
 }
 
 void Decomposition::partition() {

@@ -10,8 +10,8 @@
 // conversion is made on the gathered global model by every rank alike (docs/parallel.md,
 // "Coupled models"). What follows describes particles.
 //
-// The model is cut into slabs along the longest axis of its extent, with equal particle
-// counts. Each rank advances a local model: the particles it owns plus ghost copies of every
+// The model is cut into slabs with equal particle counts along the axis whose cuts have the
+// fewest particles within the halo (for a uniform block, its longest axis). Each rank advances a local model: the particles it owns plus ghost copies of every
 // particle that can act on them before the next repartition — all bond partners of owned
 // particles, every particle within the contact reach 2 R_max + margin of the slab along the
 // axis, and the particle of smallest radius (so that the kinematic contact time-step bound
@@ -144,6 +144,7 @@ class Decomposition {
 
  private:
   static constexpr std::size_t element_state_size = 9;
+  [[nodiscard]] int slab_axis(const std::vector<Vec3>& particles, const std::vector<Vec3>& nodes) const;
   [[nodiscard]] Snapshot pack_owned() const;
   [[nodiscard]] std::vector<EffectTiming> local_timings() const;  // of the local simulations
   void unpack_into_global(const Snapshot& all);  // the concatenation over ranks
