@@ -32,10 +32,14 @@ struct TypeHash {
 
 }  // namespace
 
-BondsEffect::BondsEffect(const Model& model) {
+BondsEffect::BondsEffect(const Model& model, BondFailureEffect* failure) {
   // Repulsion share of each body (its material's Hugoniot); a bond across two bodies takes the mean.
   for (std::size_t b = 0; b < model.bodies.size(); ++b)
     share_by_body_.push_back(repulsion_share(model, static_cast<std::int32_t>(b)));
+  if (failure) {
+    failure_ = failure;
+    failure->delegate();
+  }
   build(model);
   // The stiffness bound before the first force evaluation: every intact bond at rest, summed
   // per particle in partner-id order as the force pass does.

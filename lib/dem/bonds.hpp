@@ -16,7 +16,8 @@
 // last brought up to date with. When `bond_failure` is active too, the registry hands it to
 // this effect (decide_failures), which then decides failure inside its own pass: a bond whose
 // squared length has reached the critical one is skipped at both ends and booked by
-// `bond_failure`, which is what deciding failures before the force pass would give.
+// `bond_failure`, which is what deciding failures before the force pass would give. The
+// registry builds this effect knowing the failure effect, which precedes it in the table.
 #pragma once
 
 #include <cstdint>
@@ -32,7 +33,8 @@ class BondFailureEffect;
 
 class BondsEffect final : public Effect {
  public:
-  explicit BondsEffect(const Model& model);
+  // With `failure`, failures are decided in the force pass from the start (decide_failures).
+  explicit BondsEffect(const Model& model, BondFailureEffect* failure = nullptr);
 
   [[nodiscard]] std::string_view name() const override { return "bonds"; }
   void add_forces(Model& model) override;

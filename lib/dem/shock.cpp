@@ -2,6 +2,9 @@
 
 #include <array>
 #include <cmath>
+#include <map>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/error.hpp"
@@ -102,7 +105,9 @@ ShockState lattice_shock_at(const std::string& lattice, double wave_speed, doubl
   return state_at(lattice_bonds(lattice), wave_speed, beta, particle_velocity);
 }
 
-double repulsion_share(const std::string& lattice, double wave_speed, const Hugoniot& hugoniot) {
+namespace {
+
+double solve_repulsion_share(const std::string& lattice, double wave_speed, const Hugoniot& hugoniot) {
   const LatticeBonds l = lattice_bonds(lattice);
   if (!(wave_speed > 0) || !(hugoniot.c0 > 0)) return 1.0;
   const double u = hugoniot_match_velocity;
@@ -120,6 +125,19 @@ double repulsion_share(const std::string& lattice, double wave_speed, const Hugo
     (speed(mid) < target ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+double repulsion_share(const std::string& lattice, double wave_speed, const Hugoniot& hugoniot) {
+  // A pure function of its arguments, solved once per set of them: every construction of the
+  // bond and contact effects (repartitions, conversions) asks again.
+  if (!std::isfinite(wave_speed) || !std::isfinite(hugoniot.c0) || !std::isfinite(hugoniot.s))
+    return solve_repulsion_share(lattice, wave_speed, hugoniot);  // no ordered key
+  static std::map<std::tuple<std::string, double, double, double>, double> solved;
+  const auto key = std::make_tuple(lattice, wave_speed, hugoniot.c0, hugoniot.s);
+  if (auto it = solved.find(key); it != solved.end()) return it->second;
+  return solved[key] = solve_repulsion_share(lattice, wave_speed, hugoniot);
 }
 
 double repulsion_share(const Model& model, std::int32_t body) {

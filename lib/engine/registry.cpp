@@ -90,16 +90,17 @@ std::vector<std::string> select_effects(const Model& model) {
 
 std::vector<std::unique_ptr<Effect>> create_effects(Model& model, const std::vector<std::string>& names) {
   std::vector<std::unique_ptr<Effect>> effects;
-  for (const auto& entry : effect_table())
-    if (std::find(names.begin(), names.end(), entry.name) != names.end()) effects.push_back(entry.create(model));
-  // With both active, `bonds` decides failure in its own pass over the bonds (dem/bonds.hpp).
+  // With both active, `bonds` decides failure in its own pass over the bonds (dem/bonds.hpp):
+  // it is built knowing `bond_failure`, which precedes it in the table.
   dem::BondFailureEffect* failure = nullptr;
-  dem::BondsEffect* bonds = nullptr;
-  for (const auto& e : effects) {
-    if (auto* f = dynamic_cast<dem::BondFailureEffect*>(e.get())) failure = f;
-    if (auto* b = dynamic_cast<dem::BondsEffect*>(e.get())) bonds = b;
+  for (const auto& entry : effect_table()) {
+    if (std::find(names.begin(), names.end(), entry.name) == names.end()) continue;
+    if (failure && entry.name == "bonds")
+      effects.push_back(std::make_unique<dem::BondsEffect>(model, failure));
+    else
+      effects.push_back(entry.create(model));
+    if (auto* f = dynamic_cast<dem::BondFailureEffect*>(effects.back().get())) failure = f;
   }
-  if (failure && bonds) bonds->decide_failures(*failure, model);
   return effects;
 }
 
