@@ -120,16 +120,29 @@ void ContactEffect::full_rebuild(const Model& model) {
   grid_.build(x, 2.0 * radius_max_ + (1.0 + resting_slack) * skin_);
   std::vector<std::int32_t> partner;
   // Room for the compression of an impact: twice the densest list at the first build, at
-  // least 32; a full list later triggers a full rebuild with room again.
+  // least 32; a full list later triggers a full rebuild with room again. The first build
+  // fills the lists from its one search.
+  bool fits = false;
   if (capacity_ == 0) {
-    std::size_t longest = 0;
+    std::vector<std::int32_t> found;
+    std::vector<std::size_t> start{0};
     for (std::size_t i = 0; i < n; ++i) {
       search(model, i, margin, partner);
-      longest = std::max(longest, partner.size());
+      capacity_ = std::max(capacity_, partner.size());
+      found.insert(found.end(), partner.begin(), partner.end());
+      start.push_back(found.size());
     }
-    capacity_ = std::max<std::size_t>(32, 2 * longest);
+    capacity_ = std::max<std::size_t>(32, 2 * capacity_);
+    count_.assign(n, 0);
+    list_partner_.assign(n * capacity_, -1);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::copy(found.begin() + static_cast<std::ptrdiff_t>(start[i]), found.begin() + static_cast<std::ptrdiff_t>(start[i + 1]),
+                list_partner_.begin() + static_cast<std::ptrdiff_t>(i * capacity_));
+      count_[i] = static_cast<std::int32_t>(start[i + 1] - start[i]);
+    }
+    fits = true;
   }
-  for (bool fits = false; !fits;) {
+  while (!fits) {
     fits = true;
     count_.assign(n, 0);
     list_partner_.assign(n * capacity_, -1);
