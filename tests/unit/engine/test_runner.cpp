@@ -1,5 +1,5 @@
 // The run driver: output contents, the dt refusal, in-process restart identity and the
-// instability stop (docs/running.md).
+// instability stop (docs/running.md); the integrator's order of whole-model changes.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -166,4 +166,64 @@ TEST(Runner, StopsAnUnstableRunWithExit3AndKeepsTheLastGoodState) {
   ASSERT_TRUE(fs::exists(scratch("unstable.last-good.h5")));
   Model good = io::read_model(io::open_shard_file(scratch("unstable.last-good.h5")));
   for (const auto& v : good.particles.velocity) ASSERT_TRUE(v.allFinite());
+}
+
+namespace {
+
+// A time-step bound that depends on the model: 1 ns per particle.
+class CountBound final : public Effect {
+ public:
+  [[nodiscard]] std::string_view name() const override { return "count_bound"; }
+  void add_forces(Model&) override {}
+  [[nodiscard]] double stable_dt(const Model& model) const override {
+    return 1e-9 / static_cast<double>(model.particles.size());
+  }
+  bool after_step(Model& model, double) override {
+    seen.push_back(model.particles.size());
+    return false;
+  }
+  std::vector<std::size_t> seen;  // particle count at each after_step
+};
+
+// Appends a particle after step 3, as a conversion appends particles.
+class AppendAtStep3 final : public Effect {
+ public:
+  [[nodiscard]] std::string_view name() const override { return "append"; }
+  void add_forces(Model&) override {}
+  [[nodiscard]] bool changes_whole_model() const override { return true; }
+  [[nodiscard]] bool change_due(const Model& model) const override { return model.step == 3; }
+  bool after_step(Model& model, double) override {
+    if (!change_due(model)) return false;
+    const std::size_t i = model.particles.size();
+    model.particles.resize(i + 1);
+    model.particles.mass[i] = 1.0;
+    model.particles.force.resize(i + 1, Vec3::Zero());
+    return true;
+  }
+};
+
+}  // namespace
+
+// A whole-model change (Effect::changes_whole_model) comes after every other effect's
+// after_step, and the step after it takes the stable step found before the change (the
+// effects see new particles only at their next force evaluation; docs/parallel.md). The
+// bounds below are exact: 1 ns / N.
+TEST(Simulation, AWholeModelChangeComesLastAndKeepsTheStableStepFoundBeforeIt) {
+  Model m;
+  m.particles.resize(4);
+  for (std::size_t i = 0; i < 4; ++i) m.particles.mass[i] = 1.0;
+  std::vector<std::unique_ptr<Effect>> effects;
+  effects.push_back(std::make_unique<AppendAtStep3>());  // first in the table, applied last
+  effects.push_back(std::make_unique<CountBound>());
+  auto* bound = static_cast<CountBound*>(effects.back().get());
+  Simulation sim(m, std::move(effects));
+  sim.compute_forces();
+  for (int k = 0; k < 2; ++k) EXPECT_FALSE(sim.step(1e-12));
+  EXPECT_DOUBLE_EQ(sim.stable_dt(), 0.25e-9);
+  EXPECT_TRUE(sim.step(1e-12));  // step 3: the particle is appended
+  EXPECT_EQ(m.particles.size(), 5u);
+  EXPECT_EQ(bound->seen.back(), 4u);  // the other effects' after_step saw the state before
+  EXPECT_DOUBLE_EQ(sim.stable_dt(), 0.25e-9);  // found before the change
+  EXPECT_FALSE(sim.step(1e-12));
+  EXPECT_DOUBLE_EQ(sim.stable_dt(), 0.2e-9);  // the changed model's own bound again
 }
