@@ -69,14 +69,13 @@ Decomposition::Decomposition(const MpiContext& mpi, Model& global, EffectFactory
   const auto& p = global_.particles;
   const auto& mesh = global_.mesh;
   const bool has_mesh = mesh.node_count() > 0;
-  const bool only_masspoints = std::all_of(p.body.begin(), p.body.end(), [&](std::int32_t b) {
+  auto is_masspoint = [&](std::int32_t b) {
     return global_.bodies[static_cast<std::size_t>(b)].method == Method::masspoints;
-  });
+  };
+  const bool only_masspoints = std::all_of(p.body.begin(), p.body.end(), is_masspoint);
   coupled_ = has_mesh && (!global_.coupling.empty() || !only_masspoints || global_.bonds.size() > 0);
   debris_ = has_mesh && !coupled_;
-  if (global_.masspoints.size() > 0 || (coupled_ && p.size() > 0 && std::any_of(p.body.begin(), p.body.end(), [&](std::int32_t b) {
-        return global_.bodies[static_cast<std::size_t>(b)].method == Method::masspoints;
-      })))
+  if (global_.masspoints.size() > 0 || (coupled_ && std::any_of(p.body.begin(), p.body.end(), is_masspoint)))
     throw InputError("the MPI domain decomposition runs DEM particles, FEM meshes with debris mass points, or coupled "
                      "FEM-DEM models without mass points; this model has mass points beside DEM particles or FEM "
                      "debris (run it on one rank)");
@@ -135,12 +134,11 @@ int Decomposition::slab_axis(const std::vector<Vec3>& particles, const std::vect
     std::sort(c.begin(), c.end());
     const double extent = c.back() - c.front();
     // A mesh alone has no spatial halo: then the nodes on the cut planes rank the axes.
-    const double width = halo_ > 0 ? halo_ : 0.0;
     std::size_t ghosts = 0;
     for (std::size_t r = 1; r < ranks; ++r) {
       const double cut = c[r * count / ranks];
-      ghosts += static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), cut + width) -
-                                         std::lower_bound(c.begin(), c.end(), cut - width));
+      ghosts += static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), cut + halo_) -
+                                         std::lower_bound(c.begin(), c.end(), cut - halo_));
     }
     if (axis == 0 || ghosts < best_ghosts || (ghosts == best_ghosts && extent > best_extent)) {
       best = axis;

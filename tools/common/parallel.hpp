@@ -36,7 +36,10 @@ inline std::unique_ptr<Decomposition> distribute(const MpiContext& mpi, Runner& 
 
 // Where the time of a decomposed run went, after the run.
 inline void report(const Decomposition& d) {
-  log::info("  " + std::to_string(d.partitions()) + " partitions (migrations + 1); rank 0 ends with " +
+  const std::int64_t changes = d.whole_model_changes(), migrations = d.partitions() - 1 - changes;
+  log::info("  " + std::to_string(d.partitions()) + " partitions (the first, " + std::to_string(migrations) +
+            " migrations" + (changes > 0 ? ", " + std::to_string(changes) + " after conversions" : std::string()) +
+            "); rank 0 ends with " +
             std::to_string(d.owned()) + " owned, " + std::to_string(d.ghosts()) + " ghosts; partitions " +
             log::format_duration(d.partition_seconds()) + " (gathers " +
             log::format_duration(d.migration_gather_seconds()) + ", local effects " +
