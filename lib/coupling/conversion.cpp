@@ -134,24 +134,44 @@ ConversionEffect::ConversionEffect(Model& model) {
   }
 }
 
-double ConversionEffect::element_strain(const Model& model, std::size_t e) const {
+namespace {
+
+// E = (F^T F - I) / 2 at the centroid of element e, F = J J0^-1.
+Eigen::Matrix3d green_strain(const Model& model, std::size_t e) {
   const auto& hex = model.mesh.hex8[e];
   Eigen::Matrix3d j0 = centroid_jacobian(model.coupling.node_reference, hex);
   Eigen::Matrix3d j = centroid_jacobian(model.mesh.node_position, hex);
   Eigen::Matrix3d f = j * j0.inverse();
-  Eigen::Matrix3d green = 0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity());
+  return 0.5 * (f.transpose() * f - Eigen::Matrix3d::Identity());
+}
+
+double largest_principal(const Eigen::Matrix3d& green) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(green, Eigen::EigenvaluesOnly);
-  double principal = eig.eigenvalues().cwiseAbs().maxCoeff();
-  return std::max(principal, model.mesh.plastic_strain[e]);
+  return eig.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+}  // namespace
+
+double ConversionEffect::element_strain(const Model& model, std::size_t e) const {
+  return std::max(largest_principal(green_strain(model, e)), model.mesh.plastic_strain[e]);
 }
 
 std::vector<std::size_t> ConversionEffect::due_elements(const Model& model) const {
   std::vector<std::size_t> due;
   const auto& mesh = model.mesh;
-  for (std::size_t e = 0; e < mesh.element_count(); ++e)
-    if (interface_[e] >= 0 && !mesh.eroded[e] && !model.coupling.converted[e] &&
-        element_strain(model, e) >= threshold_[e])
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (interface_[e] < 0 || mesh.eroded[e] || model.coupling.converted[e]) continue;
+    const double threshold = threshold_[e];
+    if (mesh.plastic_strain[e] >= threshold) {
       due.push_back(e);
+      continue;
+    }
+    // element_strain(e) >= threshold, without the eigensolve for the elements far below it:
+    // the largest absolute principal value is at most the Frobenius norm (with a margin for
+    // the rounding of both).
+    const Eigen::Matrix3d green = green_strain(model, e);
+    if (green.norm() >= threshold * (1.0 - 1e-12) && largest_principal(green) >= threshold) due.push_back(e);
+  }
   return due;
 }
 
