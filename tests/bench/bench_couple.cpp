@@ -3,10 +3,14 @@
 // s = 0.05 mm. Coupled: only the central strip 1 mm wide under the impact is DEM at the same s,
 // the two outer strips are FEM of h = 0.1 mm tied by variant (c) interfaces. Counters: wall
 // seconds of the run, mass-point steps per second, model memory, and the fragment counts
-// (all fragments and the resolved ones, >= 27 particles) of the two runs side by side.
+// (all fragments and the resolved ones, >= 27 particles) and the cumulative distribution
+// N(n >= k) of the fragments' particle counts, k = 1 to 27, of the two runs side by side.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/registry.hpp"
 #include "engine/simulation.hpp"
@@ -48,6 +52,10 @@ void run(benchmark::State& state, const std::string& text) {
   const auto library = materials::load_library(materials::default_library_path());
   const io::Scene scene = io::parse_scene_text(text, "bench_couple.yaml");
   double points = 0, steps = 0, bytes = 0, fragments = 0, resolved = 0, largest = 0;
+  // The cumulative size distribution, in particles per fragment (N(n >= k)), of the two runs
+  // side by side: at s = 0.05 mm almost every fragment is below the resolution in L_c.
+  const std::vector<std::int64_t> sizes = {1, 2, 4, 8, 27};
+  std::vector<double> cumulative(sizes.size(), 0.0);
   for (auto _ : state) {
     state.PauseTiming();
     Model model = geometry::discretize(scene, library);
@@ -68,6 +76,9 @@ void run(benchmark::State& state, const std::string& text) {
     resolved = 0;
     for (auto r : catalogue.resolved) resolved += r;
     largest = catalogue.mass.empty() ? 0 : catalogue.mass.front();
+    for (std::size_t k = 0; k < sizes.size(); ++k)
+      cumulative[k] = static_cast<double>(std::count_if(catalogue.n_particles.begin(), catalogue.n_particles.end(),
+                                                        [&](std::int64_t n) { return n >= sizes[k]; }));
     state.ResumeTiming();
   }
   state.counters["mass_points"] = points;
@@ -77,6 +88,8 @@ void run(benchmark::State& state, const std::string& text) {
   state.counters["fragments"] = fragments;
   state.counters["resolved_fragments"] = resolved;
   state.counters["largest_fragment_mg"] = largest * 1e6;
+  for (std::size_t k = 0; k < sizes.size(); ++k)
+    state.counters["N_n_ge_" + std::to_string(sizes[k])] = cumulative[k];
 }
 
 void BM_ImpactAllDem(benchmark::State& state) { run(state, all_dem); }
