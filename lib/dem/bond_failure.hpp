@@ -31,8 +31,8 @@ class BondFailureEffect final : public Effect {
 
   // ((1 + s_c) r0)^2 of a bond (m^2), +inf if it never fails.
   [[nodiscard]] double critical_length_squared(std::size_t bond) const { return critical_length_squared_[bond]; }
-  // `bonds` decides the failures in its force pass from now on (BondsEffect::decide_failures)
-  // and books each one here; this effect's own pass then stops.
+  // `bonds` (a BondsEffect built with this effect) decides the failures in its force pass and
+  // books each one here; this effect's own pass then stops.
   void delegate() { delegated_ = true; }
   // Breaks `bond`, found at the squared length r2 (m^2), and books its stored energy.
   void book(Model& model, std::size_t bond, double r2);

@@ -104,12 +104,6 @@ void BondsEffect::build(const Model& model) {
   broken_seen_ = b.broken;
 }
 
-void BondsEffect::decide_failures(BondFailureEffect& failure, const Model& model) {
-  failure_ = &failure;
-  failure.delegate();
-  build(model);
-}
-
 std::size_t BondsEffect::bytes() const {
   return (offset_.capacity() + end_.capacity() + bond_.capacity()) * sizeof(std::int32_t) +
          link_.capacity() * sizeof(Link) + type_.capacity() * sizeof(BondType) + broken_seen_.capacity() +

@@ -13,11 +13,11 @@
 // own row: the same terms in the same partner-id order as a gather from both ends, so the
 // sums are bit-identical to it (docs/parallel.md). Bonds that another
 // effect breaks are found by comparing Model::bonds::broken with the flags the adjacency was
-// last brought up to date with. When `bond_failure` is active too, the registry hands it to
-// this effect (decide_failures), which then decides failure inside its own pass: a bond whose
-// squared length has reached the critical one is skipped at both ends and booked by
-// `bond_failure`, which is what deciding failures before the force pass would give. The
-// registry builds this effect knowing the failure effect, which precedes it in the table.
+// last brought up to date with. When `bond_failure` is active too, the registry builds this
+// effect with it (it precedes `bonds` in the table), and this effect then decides failure
+// inside its own pass: a bond whose squared length has reached the critical one is skipped at
+// both ends and booked by `bond_failure`, which is what deciding failures before the force
+// pass would give.
 #pragma once
 
 #include <cstdint>
@@ -33,7 +33,9 @@ class BondFailureEffect;
 
 class BondsEffect final : public Effect {
  public:
-  // With `failure`, failures are decided in the force pass from the start (decide_failures).
+  // With `failure`, failures are decided in the force pass at the critical lengths of
+  // `failure`, which books them; `failure` must outlive this effect and no longer makes its
+  // own pass.
   explicit BondsEffect(const Model& model, BondFailureEffect* failure = nullptr);
 
   [[nodiscard]] std::string_view name() const override { return "bonds"; }
@@ -44,10 +46,6 @@ class BondsEffect final : public Effect {
   // stiffens it). For a uniform chain this is the exact 2 sqrt(k/m).
   [[nodiscard]] double stable_dt(const Model& model) const override;
   void report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const override;
-
-  // From now on failures are decided in the force pass at the critical lengths of `failure`,
-  // which books them; `failure` must outlive this effect and no longer makes its own pass.
-  void decide_failures(BondFailureEffect& failure, const Model& model);
 
   [[nodiscard]] std::size_t bytes() const;
 

@@ -333,31 +333,30 @@ double Runner::next_dt() {
   if (have_good_ && !fits) {
     msg << "; no last good state written: elements converted into particles since the last check at step "
         << good_step_;
-    if (mpi_) mpi_->barrier();
-    throw InstabilityError(msg.str());
-  }
-  if (have_good_) {
-    if (parallel_) {
-      parallel_->gather(good_snapshot_);
-    } else {
-      model.particles.position = good_position_;
-      model.particles.velocity = good_velocity_;
-      model.mesh.node_position = good_node_position_;
-      model.mesh.node_velocity = good_node_velocity_;
-      model.bonds.broken = good_broken_;
+  } else {
+    if (have_good_) {
+      if (parallel_) {
+        parallel_->gather(good_snapshot_);
+      } else {
+        model.particles.position = good_position_;
+        model.particles.velocity = good_velocity_;
+        model.mesh.node_position = good_node_position_;
+        model.mesh.node_velocity = good_node_velocity_;
+        model.bonds.broken = good_broken_;
+      }
+      model.time = good_time_;
+      model.step = good_step_;
     }
-    model.time = good_time_;
-    model.step = good_step_;
+    auto last_good = with_suffix(options_.output, ".last-good.h5");
+    if (root()) try {
+        sim_.compute_forces();
+        write_file(last_good, have_good_ ? good_ledger_ : sim_.ledger());
+        msg << "; last good state (step " << model.step << ", t = " << model.time << " s) written to "
+            << last_good.string();
+      } catch (const std::exception& e) {
+        msg << "; the last good state could not be written: " << e.what();
+      }
   }
-  auto last_good = with_suffix(options_.output, ".last-good.h5");
-  if (root()) try {
-      sim_.compute_forces();
-      write_file(last_good, have_good_ ? good_ledger_ : sim_.ledger());
-      msg << "; last good state (step " << model.step << ", t = " << model.time << " s) written to "
-          << last_good.string();
-    } catch (const std::exception& e) {
-      msg << "; the last good state could not be written: " << e.what();
-    }
   if (mpi_) mpi_->barrier();
   throw InstabilityError(msg.str());
 }

@@ -86,29 +86,12 @@ TEST_P(CoupleRanks, OneAndTwoRanksWriteTheSameModel) {
 TEST(CoupleRanks, AnUnstableCoupledRunStopsWithExit3OnEveryRank) {
   auto model = scratch("couple-model.h5"), unstable = scratch("unstable-couple.h5");
   ASSERT_EQ(run((tools / "shard-discretize").string() + " tests/data/mpi_couple.yaml --quiet -o " + model.string()), 0);
-  {
-    // dt_safety above 1 is refused in a scene; written into the model it reaches the solver.
-    Model m = io::read_model(io::open_shard_file(model));
-    m.run.dt_safety = 2.5;
-    auto f = h5::File::create(unstable);
-    io::write_header(f, {"model", "couple_ranks", {model}}, m.scene_text);
-    io::write_model(f, m);
-  }
-  std::string message[2];
-  for (int ranks : {1, 2}) {
-    auto out = scratch("unstable-couple" + std::to_string(ranks) + ".h5");
-    auto log = "unstable-couple" + std::to_string(ranks) + ".txt";
-    EXPECT_EQ(run(mpirun(ranks) + (tools / "shard-couple").string() + " " + unstable.string() + " -o " + out.string(), log),
-              3)
-        << read_text(scratch(log));
-    EXPECT_FALSE(fs::exists(out));
-    EXPECT_TRUE(fs::exists(scratch("unstable-couple" + std::to_string(ranks) + ".last-good.h5")));
-    message[ranks - 1] = instability_line(read_text(scratch(log)));
-    ASSERT_FALSE(message[ranks - 1].empty()) << read_text(scratch(log));
-  }
-  EXPECT_EQ(message[0], message[1]);
-  auto a = io::open_shard_file(scratch("unstable-couple1.last-good.h5"));
-  auto b = io::open_shard_file(scratch("unstable-couple2.last-good.h5"));
+  // dt_safety above 1 is refused in a scene; written into the model it reaches the solver.
+  write_changed_model(model, unstable, [](Model& m) { m.run.dt_safety = 2.5; });
+  const auto runs = run_unstable_on_one_and_two_ranks("shard-couple", unstable, "unstable-couple");
+  EXPECT_EQ(runs[0].message, runs[1].message);
+  auto a = io::open_shard_file(runs[0].last_good);
+  auto b = io::open_shard_file(runs[1].last_good);
   EXPECT_EQ(a.attr_int("/", "step"), b.attr_int("/", "step"));
   expect_same_datasets<Vec3>(a, b, {"/particles/position", "/particles/velocity", "/mesh/node_position",
                                     "/mesh/node_velocity"});

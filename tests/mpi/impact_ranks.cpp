@@ -24,14 +24,9 @@ void expect_same_run(const fs::path& a_path, const fs::path& b_path) {
 }
 
 TEST(ImpactRanks, OneAndTwoRanksWriteTheSameRun) {
-  auto model = scratch("model.h5"), one = scratch("np1.h5"), two = scratch("np2.h5"), again = scratch("restart2.h5");
+  auto model = scratch("model.h5");
   ASSERT_EQ(run((tools / "shard-discretize").string() + " tests/data/mpi_impact.yaml --quiet -o " + model.string()), 0);
-  auto impact = (tools / "shard-impact").string() + " --quiet ";
-  ASSERT_EQ(run(mpirun(1) + impact + model.string() + " -o " + one.string() + " --checkpoint-every '0.3 us'"), 0);
-  ASSERT_EQ(run(mpirun(2) + impact + model.string() + " -o " + two.string()), 0);
-  auto checkpoint = scratch("np1.checkpoint.h5");
-  ASSERT_TRUE(fs::exists(checkpoint));
-  ASSERT_EQ(run(mpirun(2) + impact + "--restart " + checkpoint.string() + " -o " + again.string()), 0);
+  auto [one, two, again] = run_on_one_and_two_ranks("shard-impact", "np", model.string(), "0.3 us");
 
   {
     auto f = io::open_shard_file(two);
@@ -53,43 +48,27 @@ TEST(ImpactRanks, OneAndTwoRanksWriteTheSameRun) {
 TEST(ImpactRanks, AnUnstableRunStopsWithExit3OnEveryRank) {
   auto model = scratch("model.h5"), unstable = scratch("unstable-model.h5");
   ASSERT_EQ(run((tools / "shard-discretize").string() + " tests/data/mpi_impact.yaml --quiet -o " + model.string()), 0);
-  {
-    // dt_safety above 1 is refused in a scene; written into the model it reaches the solver.
-    Model m = io::read_model(io::open_shard_file(model));
-    m.run.dt_safety = 2.5;
-    auto f = h5::File::create(unstable);
-    io::write_header(f, {"model", "impact_ranks", {model}}, m.scene_text);
-    io::write_model(f, m);
-  }
-  std::string message[2];
-  for (int ranks : {1, 2}) {
-    auto out = scratch("blowup" + std::to_string(ranks) + ".h5");
-    auto last_good = scratch("blowup" + std::to_string(ranks) + ".last-good.h5");
-    auto log = "blowup" + std::to_string(ranks) + ".txt";
-    EXPECT_EQ(run(mpirun(ranks) + (tools / "shard-impact").string() + " " + unstable.string() + " -o " + out.string(), log),
-              3)
-        << read_text(scratch(log));
-    EXPECT_FALSE(fs::exists(out));
-    ASSERT_TRUE(fs::exists(last_good));
-    message[ranks - 1] = instability_line(read_text(scratch(log)));
+  write_changed_model(model, unstable, [](Model& m) { m.run.dt_safety = 2.5; });
+  const auto runs = run_unstable_on_one_and_two_ranks("shard-impact", unstable, "blowup");
+  for (const auto& r : runs) {
     // Found by all ranks together, reported once (by rank 0).
-    std::string text = read_text(scratch(log));
     std::size_t reports = 0;
-    for (auto at = text.find("numerical instability at step"); at != std::string::npos;
-         at = text.find("numerical instability at step", at + 1))
+    for (auto at = r.log.find("numerical instability at step"); at != std::string::npos;
+         at = r.log.find("numerical instability at step", at + 1))
       ++reports;
-    EXPECT_EQ(reports, 1u) << text;
-    EXPECT_NE(message[ranks - 1].find("particle index"), std::string::npos) << message[ranks - 1];
-    EXPECT_NE(read_text(scratch(log)).find("last good state (step"), std::string::npos) << read_text(scratch(log));
+    EXPECT_EQ(reports, 1u) << r.log;
+    EXPECT_NE(r.message.find("particle index"), std::string::npos) << r.message;
+    EXPECT_NE(r.log.find("last good state (step"), std::string::npos) << r.log;
     // The last good state is that of the last check that passed, before the failing step.
-    Model good = io::read_model(io::open_shard_file(last_good));
-    long failed_at = std::stol(message[ranks - 1].substr(std::string("numerical instability at step ").size()));
+    ASSERT_TRUE(fs::exists(r.last_good));
+    Model good = io::read_model(io::open_shard_file(r.last_good));
+    long failed_at = std::stol(r.message.substr(std::string("numerical instability at step ").size()));
     EXPECT_LT(good.step, failed_at);
     for (const auto& v : good.particles.velocity) ASSERT_TRUE(v.allFinite());
   }
-  EXPECT_EQ(message[0], message[1]);
-  auto a = io::open_shard_file(scratch("blowup1.last-good.h5"));
-  auto b = io::open_shard_file(scratch("blowup2.last-good.h5"));
+  EXPECT_EQ(runs[0].message, runs[1].message);
+  auto a = io::open_shard_file(runs[0].last_good);
+  auto b = io::open_shard_file(runs[1].last_good);
   EXPECT_EQ(a.attr_int("/", "step"), b.attr_int("/", "step"));
   expect_same_datasets<Vec3>(a, b, {"/particles/position", "/particles/velocity"});
   expect_same_datasets<std::uint8_t>(a, b, {"/bonds/broken"});

@@ -108,28 +108,14 @@ TEST(PlateRanks, DebrisAcrossTheSlabBoundaryGivesTheSamePlate) {
 TEST(PlateRanks, AnUnstablePlateStopsWithExit3OnEveryRank) {
   auto model = scratch("plate-model.h5"), unstable = scratch("unstable-plate.h5");
   ASSERT_EQ(run((tools / "shard-discretize").string() + " tests/data/mpi_plate.yaml --quiet -o " + model.string()), 0);
-  {
-    Model m = io::read_model(io::open_shard_file(model));
+  write_changed_model(model, unstable, [](Model& m) {
     m.run.effects = {"fem_elastic", "plasticity", "eos", "artificial_viscosity", "hourglass"};
     for (auto& bc : m.boundary)
       if (bc.name == "punch") bc.velocity[2] = -12e3;
-    auto f = h5::File::create(unstable);
-    io::write_header(f, {"model", "plate_ranks", {model}}, m.scene_text);
-    io::write_model(f, m);
-  }
-  std::string message[2];
-  for (int ranks : {1, 2}) {
-    auto out = scratch("unstable" + std::to_string(ranks) + ".h5");
-    auto log = "unstable" + std::to_string(ranks) + ".txt";
-    EXPECT_EQ(run(mpirun(ranks) + (tools / "shard-plate").string() + " " + unstable.string() + " -o " + out.string(), log), 3)
-        << read_text(scratch(log));
-    EXPECT_FALSE(fs::exists(out));
-    EXPECT_TRUE(fs::exists(scratch("unstable" + std::to_string(ranks) + ".last-good.h5")));
-    message[ranks - 1] = instability_line(read_text(scratch(log)));
-    ASSERT_FALSE(message[ranks - 1].empty()) << read_text(scratch(log));
-    EXPECT_NE(message[ranks - 1].find("fastest node index"), std::string::npos) << message[ranks - 1];
-  }
-  EXPECT_EQ(message[0], message[1]);
+  });
+  const auto runs = run_unstable_on_one_and_two_ranks("shard-plate", unstable, "unstable");
+  for (const auto& r : runs) EXPECT_NE(r.message.find("fastest node index"), std::string::npos) << r.message;
+  EXPECT_EQ(runs[0].message, runs[1].message);
   fs::remove_all(model.parent_path());
 }
 

@@ -97,4 +97,43 @@ inline std::array<fs::path, 3> run_on_one_and_two_ranks(const std::string& tool,
   return {one, two, again};
 }
 
+// The model file `source` changed by `change` (a case a scene refuses, such as dt_safety
+// above 1), written to `path`.
+template <class Change>
+void write_changed_model(const fs::path& source, const fs::path& path, Change change) {
+  Model m = io::read_model(io::open_shard_file(source));
+  change(m);
+  auto f = h5::File::create(path);
+  io::write_header(f, {"model", "mpi test", {source}}, m.scene_text);
+  io::write_model(f, m);
+}
+
+// What one run of an unstable model left: its log, the instability line of it, and the last
+// good state it wrote.
+struct UnstableRun {
+  std::string log, message;
+  fs::path last_good;
+};
+
+// `tool` on the unstable `model` on one and on two ranks: each must exit with 3, write no
+// output, leave a last good state and report the instability.
+inline std::array<UnstableRun, 2> run_unstable_on_one_and_two_ranks(const std::string& tool, const fs::path& model,
+                                                                    const std::string& name) {
+  std::array<UnstableRun, 2> runs;
+  for (int ranks : {1, 2}) {
+    auto out = scratch(name + std::to_string(ranks) + ".h5");
+    auto log = name + std::to_string(ranks) + ".txt";
+    UnstableRun& r = runs[static_cast<std::size_t>(ranks - 1)];
+    EXPECT_EQ(run(mpirun(ranks) + (tools / tool).string() + " " + model.string() + " -o " + out.string(), log), 3)
+        << read_text(scratch(log));
+    EXPECT_FALSE(fs::exists(out));
+    r.log = read_text(scratch(log));
+    r.message = instability_line(r.log);
+    r.last_good = scratch(name + std::to_string(ranks) + ".last-good.h5");
+    EXPECT_TRUE(fs::exists(r.last_good)) << r.log;
+    EXPECT_FALSE(r.message.empty()) << r.log;
+  }
+  return runs;
+}
+
 }  // namespace shard::mpitest

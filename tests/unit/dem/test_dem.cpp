@@ -285,8 +285,7 @@ TEST(Bonds, FailureDecidedInTheForcePassMatchesTheSeparatePass) {
   auto run = [](Model& m, bool decide_in_pass) {
     std::vector<std::unique_ptr<Effect>> effects;
     auto failure = std::make_unique<BondFailureEffect>(m);
-    auto bonds = std::make_unique<BondsEffect>(m);
-    if (decide_in_pass) bonds->decide_failures(*failure, m);
+    auto bonds = std::make_unique<BondsEffect>(m, decide_in_pass ? failure.get() : nullptr);
     effects.push_back(std::move(failure));
     effects.push_back(std::move(bonds));
     effects.push_back(std::make_unique<ContactEffect>(m));
