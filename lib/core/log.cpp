@@ -80,10 +80,12 @@ std::string format_quantity(double value, std::string_view unit) {
   return buffer;
 }
 
-Progress::Progress(std::string label, double total)
+Progress::Progress(std::string label, double total, std::chrono::milliseconds line_interval)
     : label_(std::move(label)),
       total_(total),
-      active_(current_level <= Level::info && isatty(STDERR_FILENO) == 1),
+      active_(current_level <= Level::info),
+      terminal_(isatty(STDERR_FILENO) == 1),
+      interval_(terminal_ ? std::chrono::milliseconds(250) : line_interval),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
@@ -92,20 +94,21 @@ Progress::~Progress() { finish(); }
 void Progress::update(double done, std::string_view detail) {
   if (!active_ || finished_) return;
   auto now = std::chrono::steady_clock::now();
-  if (now - last_draw_ < std::chrono::milliseconds(250)) return;
+  if (now - last_draw_ < interval_) return;
   last_draw_ = now;
   double elapsed = std::chrono::duration<double>(now - start_).count();
   double fraction = total_ > 0 ? std::clamp(done / total_, 0.0, 1.0) : 0.0;
   double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : NAN;
-  std::fprintf(stderr, "\r\033[K%s %5.1f %%  elapsed %s  ETA %s  %.*s", label_.c_str(), 100.0 * fraction,
-               format_duration(elapsed).c_str(), format_duration(eta).c_str(), static_cast<int>(detail.size()),
-               detail.data());
+  std::fprintf(stderr, "%s%s %5.1f %%  elapsed %s  ETA %s  %.*s%s", terminal_ ? "\r\033[K" : "", label_.c_str(),
+               100.0 * fraction, format_duration(elapsed).c_str(), format_duration(eta).c_str(),
+               static_cast<int>(detail.size()), detail.data(), terminal_ ? "" : "\n");
   std::fflush(stderr);
 }
 
 void Progress::finish() {
   if (!active_ || finished_) return;
   finished_ = true;
+  if (!terminal_) return;
   std::fprintf(stderr, "\r\033[K");
   std::fflush(stderr);
 }

@@ -20,11 +20,12 @@ void info(std::string_view message);
 void warning(std::string_view message);
 void error(std::string_view message);
 
-// A one-line progress display, redrawn in place on a terminal and silent otherwise
-// (or at level quiet). Updates are throttled to a few per second.
+// A one-line progress display, redrawn in place a few times a second on a terminal. Written to
+// a file or a pipe (a workflow's log), it is a plain line every `line_interval` instead, so
+// that a long run in the background shows how far it is. Silent below level info.
 class Progress {
  public:
-  Progress(std::string label, double total);
+  Progress(std::string label, double total, std::chrono::milliseconds line_interval = std::chrono::minutes(1));
   ~Progress();
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
@@ -36,6 +37,8 @@ class Progress {
   std::string label_;
   double total_;
   bool active_;
+  bool terminal_;
+  std::chrono::milliseconds interval_;  // between redraws (terminal) or lines (otherwise)
   bool finished_ = false;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
