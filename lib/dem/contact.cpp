@@ -42,13 +42,13 @@ ContactEffect::ContactEffect(const Model& model) : bonds_(BondTopology::build(mo
   }
   ids_increasing_ = true;
   for (std::size_t i = 1; i < n && ids_increasing_; ++i) ids_increasing_ = p.id[i - 1] < p.id[i];
-  // A skin of one radius: at the kinematic time-step bound a particle needs at least two
-  // steps to cross half of it.
+  // A skin of one radius: at the kinematic time-step bound a particle flying at a neighbour
+  // needs at least two steps to cross half of it.
   skin_ = radius_max_;
 }
 
 std::size_t ContactEffect::bytes() const {
-  return grid_.bytes() + (moving_grid_ ? moving_grid_->bytes() : 0) + moving_position_.capacity() * sizeof(Vec3) +
+  return grid_.bytes() + approach_.bytes() + (moving_grid_ ? moving_grid_->bytes() : 0) + moving_position_.capacity() * sizeof(Vec3) +
          (count_.capacity() + list_partner_.capacity() + moving_list_.capacity()) * 4 +
          (built_at_.capacity() + searched_at_.capacity()) * sizeof(Vec3) + moving_.capacity() +
          broken_seen_.capacity() + (stiffness_.capacity() + share_.capacity() + inverse_mass_.capacity()) * 8 +
@@ -294,12 +294,14 @@ void ContactEffect::add_forces(Model& model) {
 }
 
 double ContactEffect::stable_dt(const Model& model) const {
-  double v2_max = 0;
-  for (const auto& v : model.particles.velocity) v2_max = std::max(v2_max, v.squaredNorm());
-  double dt = std::numeric_limits<double>::infinity();
-  if (v2_max > 0) dt = 0.5 * radius_min_ / std::sqrt(v2_max);
-  if (omega_squared_max_ > 0) dt = std::min(dt, 2.0 / std::sqrt(omega_squared_max_));
-  return dt;
+  return stable_dt_given(model, std::numeric_limits<double>::infinity());
+}
+
+double ContactEffect::stable_dt_given(const Model& model, double others) const {
+  const double spring = omega_squared_max_ > 0 ? 2.0 / std::sqrt(omega_squared_max_)
+                                               : std::numeric_limits<double>::infinity();
+  const double needed = std::min(spring, others);
+  return std::min(spring, approach_.stable_dt(model.particles, ledger_scope().particles, radius_min_, radius_max_, needed));
 }
 
 void ContactEffect::report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const {

@@ -18,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "dem/approach_bound.hpp"
 #include "dem/neighbour_grid.hpp"
 #include "dem/topology.hpp"
 #include "engine/effect.hpp"
@@ -31,9 +32,11 @@ class ContactEffect final : public Effect {
   [[nodiscard]] std::string_view name() const override { return "contact"; }
   void add_forces(Model& model) override;
   // min of the mass-spring bound over the contacts of the last force evaluation (as for
-  // bonds) and the kinematic bound 0.5 R_min / v_max: no particle closes more than half
-  // its radius on another in one step, so a hypervelocity contact is never stepped over.
+  // bonds) and the kinematic bound of dem/approach_bound.hpp: no pair that can meet closes by
+  // more than half the smallest radius in one step, so a hypervelocity contact is never
+  // stepped over.
   [[nodiscard]] double stable_dt(const Model& model) const override;
+  [[nodiscard]] double stable_dt_given(const Model& model, double others) const override;
   void report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const override;
 
   [[nodiscard]] std::int64_t rebuilds() const { return rebuilds_; }
@@ -86,6 +89,7 @@ class ContactEffect final : public Effect {
   std::int64_t rebuilds_ = 0;               // full rebuilds
   std::int64_t partial_rebuilds_ = 0;
   double omega_squared_max_ = 0;
+  mutable ApproachBound approach_;  // scratch of stable_dt
 };
 
 }  // namespace shard::dem

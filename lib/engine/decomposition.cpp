@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
+#include "dem/approach_bound.hpp"
 
 namespace shard {
 
@@ -106,9 +107,11 @@ Decomposition::Decomposition(const MpiContext& mpi, Model& global, EffectFactory
     // Against four radii this halves the repartitions of a 5 km/s impact for about 50 % more
     // ghosts, and was faster on two ranks (docs/parallel.md).
     margin_ = options_.margin > 0 ? options_.margin : 8.0 * r_max;
-    // Contact acts below R_i + R_j <= 2 R_max; between partitions two particles close at most
-    // one margin (each moves at most half of it).
-    halo_ = 2.0 * r_max + margin_;
+    // Contact acts below R_i + R_j <= 2 R_max, and its kinematic time-step bound looks at the
+    // particles of the cells around each owned one, within 2 h = 8 R_max of it
+    // (dem/approach_bound.hpp); between partitions two particles close at most one margin
+    // (each moves at most half of it).
+    halo_ = 2.0 * dem::ApproachBound::cell_in_radii * r_max + margin_;
   }
   if (options_.global_simulation)
     for (const auto& e : options_.global_simulation->effects()) changes_whole_model_ |= e->changes_whole_model();
@@ -215,15 +218,16 @@ void Decomposition::partition() {
     }
 
   // Local set: complete, bond partners of complete, everything within the halo, the smallest
-  // particle.
+  // and the largest particle (the contact's time-step bound and cells are global).
   std::vector<std::uint8_t> local(n, 0);
-  std::size_t smallest = 0;
+  std::size_t smallest = 0, largest = 0;
   for (std::size_t i = 0; i < n; ++i) {
     double c = gp.position[i][axis_];
     if (debris_ || complete[i] || (c >= reach_lo - halo_ && c <= reach_hi + halo_)) local[i] = 1;
     if (gp.radius[i] < gp.radius[smallest]) smallest = i;
+    if (gp.radius[i] > gp.radius[largest]) largest = i;
   }
-  if (n > 0) local[smallest] = 1;
+  if (n > 0) local[smallest] = local[largest] = 1;
   for (std::size_t b = 0; b < gb.size(); ++b) {
     auto i = static_cast<std::size_t>(gb.i[b]), j = static_cast<std::size_t>(gb.j[b]);
     if (complete[i] || complete[j]) local[i] = local[j] = 1;

@@ -13,9 +13,10 @@
 // The model is cut into slabs with equal particle counts along the axis whose cuts have the
 // fewest particles within the halo (for a uniform block, its longest axis). Each rank advances a local model: the particles it owns plus ghost copies of every
 // particle that can act on them before the next repartition — all bond partners of owned
-// particles, every particle within the contact reach 2 R_max + margin of the slab along the
-// axis, and the particle of smallest radius (so that the kinematic contact time-step bound
-// 0.5 R_min / v_max sees the global R_min on every rank). Ghosts receive their owners'
+// particles, every particle within 8 R_max + margin of the slab along the axis (the contact
+// reach, 2 R_max, and the cells around an owned particle that the kinematic contact time-step
+// bound looks at, dem/approach_bound.hpp), and the particles of smallest and largest radius
+// (so that the bound and its cells are the global ones on every rank). Ghosts receive their owners'
 // positions and velocities after the drift and at the end of every step. When any particle
 // has moved more than half the margin since the last partition, the owned states are
 // gathered on every rank and the slabs, ghosts and local effects are built again

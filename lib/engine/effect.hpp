@@ -65,6 +65,10 @@ class Effect {
 
   // Largest time step this effect keeps stable at the current state (s); +inf if it sets none.
   [[nodiscard]] virtual double stable_dt(const Model&) const { return std::numeric_limits<double>::infinity(); }
+  // The same, given the step `others` that the other effects allow: a bound at or above it may
+  // come back as any value at or above it, so that an effect can skip work that cannot lower
+  // the step (contact's kinematic bound over its cells). Simulation::stable_dt calls this one.
+  [[nodiscard]] virtual double stable_dt_given(const Model& model, double /*others*/) const { return stable_dt(model); }
 
   // Called after each complete step at time model.time: irreversible changes (failure,
   // erosion, conversion). Returns true if it changed the topology (then the stable time step

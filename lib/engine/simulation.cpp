@@ -32,7 +32,7 @@ Simulation::Simulation(Model& model, std::vector<std::unique_ptr<Effect>> effect
 double Simulation::stable_dt() const {
   if (held_stable_dt_ > 0) return held_stable_dt_;
   double dt = std::numeric_limits<double>::infinity();
-  for (const auto& e : effects_) dt = std::min(dt, e->stable_dt(model_));
+  for (const auto& e : effects_) dt = std::min(dt, e->stable_dt_given(model_, dt));
   return dt;
 }
 

@@ -120,6 +120,38 @@ TEST(DemHardCases, OneParticleThickPlate) {
   EXPECT_GT(o.closest, 0.2);
 }
 
+// Two spheres head on at 7.5 km/s each: they close at 15 km/s, twice the speed of either,
+// which the contact's kinematic bound takes from the pair (dem/approach_bound.hpp). At the
+// default dt_safety 0.5 the energy error is bounded but not small (9 % measured): the contact
+// stiffness bound comes from the last force evaluation and lags a compression this fast, as
+// near the stability limit of the dt99 case below; it falls as dt^2 once below it (0.28 % at
+// dt_safety 0.25, 0.07 % at 0.125).
+TEST(DemHardCases, SpheresHeadOnClosingAt15KilometresPerSecond) {
+  auto head_on = [] {
+    Material al = demtest::aluminium_6061(0.03);
+    Model m;
+    m.scene_name = "head-on";
+    m.scene_text = "version: 1\n";
+    m.materials = {al};
+    for (double side : {-1.0, 1.0}) {
+      auto b = demtest::sphere_body(side < 0 ? "left" : "right", "fcc", 0.1e-3, Vec3(side * 0.4e-3, 0, 0), 0.3e-3);
+      b.velocity = Vec3(-side * 7.5e3, 0, 0);
+      demtest::add_body(m, b);
+    }
+    return m;
+  };
+  const double t_end = long_runs() ? 0.3e-6 : 0.08e-6;
+  Model m = head_on();
+  auto o = run(m, t_end, "head-on");
+  EXPECT_LT(o.energy_error, 0.25);
+  EXPECT_GT(o.closest, 0.2);
+  Model fine = head_on();
+  fine.run.dt_safety = 0.25;
+  auto f = run(fine, t_end, "head-on-fine");
+  EXPECT_LT(f.energy_error, 0.01);
+  EXPECT_GT(f.closest, 0.2);
+}
+
 TEST(DemHardCases, SteelSphereOnSoftPcbPlate) {
   // Steel (7850 kg/m^3, 200 GPa) on an FR-4-like board (1850 kg/m^3, 22 GPa): density ratio
   // 4, stiffness ratio 9.

@@ -1,1 +1,1 @@
-shard_test(test_dem SOURCES test_dem.cpp DEPS shard_dem LABELS unit)
+shard_test(test_dem SOURCES test_dem.cpp test_approach_bound.cpp DEPS shard_dem LABELS unit)
