@@ -472,7 +472,7 @@ void Runner::check_state() {
   for (const auto& t : l.terms) scale += std::abs(t.value);
   energy_scale_ = std::max(energy_scale_, scale);
   double created = l.total() - initial_total_;
-  if (!std::isfinite(created) || created > options_.energy_tolerance * energy_scale_) {
+  if (!std::isfinite(created) || created > options_.energy_tolerance * std::max(energy_scale_, rounding_energy())) {
     std::ostringstream what;
     what << "energy grew by " << created << " J, more than " << options_.energy_tolerance << " of the largest energy "
          << energy_scale_ << " J held so far";
@@ -495,6 +495,15 @@ void Runner::check_state() {
   good_bonds_ = sim_.model().bonds.size();
   good_time_ = model.time;
   good_step_ = model.step;
+}
+
+double Runner::rounding_energy() const {
+  const Model& m = sim_.model();  // the global model, on every rank
+  double mass = 0;
+  for (double x : m.particles.mass) mass += x;
+  for (double x : m.mesh.node_mass) mass += x;
+  for (double x : m.masspoints.mass) mass += x;
+  return 0.5 * mass * rounding_speed * rounding_speed;
 }
 
 RunSummary Runner::run() {

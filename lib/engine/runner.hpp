@@ -35,7 +35,8 @@ struct RunOptions {
   std::filesystem::path checkpoint;                // empty: "<output>.checkpoint.h5"
   io::Provenance provenance;                       // stage, tool and parents of every file written
   // Instability bound: the run stops when the ledger balance (energy created) exceeds this
-  // fraction of the largest energy the run has held (kinetic + |stored| + |dissipated| + |work|).
+  // fraction of the largest energy the run has held (kinetic + |stored| + |dissipated| + |work|),
+  // or of the kinetic energy of the model's mass at 1 mm/s if that is larger (rounding).
   // A blow-up grows exponentially and passes any such bound within a few steps; 0.5 leaves room
   // for the bounded energy oscillation of velocity Verlet close to its stability limit (it
   // reaches ~10 % for the highest modes at dt = 0.99 of the limit).
@@ -125,6 +126,12 @@ class Runner {
   std::vector<std::pair<double, std::string>> vtk_particles_, vtk_mesh_;  // (time, file name)
   double initial_total_ = 0;
   double energy_scale_ = 0;
+  // Below the kinetic energy of the model's mass at 1 mm/s, energy created is taken as
+  // rounding: a model at rest holds ~1e-16 J of bond energy from the rounding of its rest
+  // lengths, which a bound relative to the energy held alone would call a blow-up. A real
+  // instability grows exponentially and passes it within a few steps.
+  static constexpr double rounding_speed = 1e-3;  // m/s
+  [[nodiscard]] double rounding_energy() const;
   double next_output_ = 0;
   double next_probe_ = 0;
   std::int64_t probed_step_ = -1;       // the step of the last probe

@@ -265,3 +265,52 @@ TEST(Runner, StopsARunWhoseTimeStepCollapsesAndNamesTheBound) {
   EXPECT_EQ(m.step, 20);  // 20 steps ran; the next one's bound, 2^-20 of the first, is below the floor
   EXPECT_FALSE(fs::exists(out));
 }
+
+namespace {
+
+// A stored energy that grows by 1e-18 J a step in a model at rest: rounding, as a lattice at
+// rest holds ~1e-16 J from the rounding of its rest lengths; 1 J a step: a blow-up.
+class CreepingEnergy final : public Effect {
+ public:
+  explicit CreepingEnergy(double per_step) : per_step_(per_step) {}
+  [[nodiscard]] std::string_view name() const override { return "creeping"; }
+  void add_forces(Model&) override {}
+  [[nodiscard]] double stable_dt(const Model&) const override { return 1e-9; }
+  void report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>&) const override {
+    terms.push_back({"creeping_energy", per_step_ * static_cast<double>(model.step), EnergyTerm::Kind::stored});
+  }
+
+ private:
+  double per_step_;
+};
+
+Model cubes_at_rest() {
+  Model m = two_cubes();
+  for (auto& v : m.particles.velocity) v = Vec3::Zero();
+  return m;
+}
+
+}  // namespace
+
+// Energy created at the level of rounding in a model at rest is not an instability; the same
+// run creating energy far above the kinetic energy of its mass at 1 mm/s (about 3e-13 J for
+// these 0.55 mg) is.
+TEST(Runner, RoundingInAModelAtRestIsNoInstability) {
+  for (double per_step : {1e-18, 1.0}) {
+    Model m = cubes_at_rest();
+    std::vector<std::unique_ptr<Effect>> effects;
+    effects.push_back(std::make_unique<CreepingEnergy>(per_step));
+    Simulation sim(m, std::move(effects));
+    Runner runner(sim, options_for(scratch("at-rest.h5"), 100e-9));
+    if (per_step < 1e-12) {
+      EXPECT_NO_THROW(runner.run());
+      continue;
+    }
+    try {
+      runner.run();
+      FAIL() << "energy created at 1 J a step passed";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ExitCode::instability);
+    }
+  }
+}
