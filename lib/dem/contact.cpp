@@ -42,8 +42,8 @@ ContactEffect::ContactEffect(const Model& model) : bonds_(BondTopology::build(mo
   }
   ids_increasing_ = true;
   for (std::size_t i = 1; i < n && ids_increasing_; ++i) ids_increasing_ = p.id[i - 1] < p.id[i];
-  // A skin of one radius: at the kinematic time-step bound a particle flying at a neighbour
-  // needs at least two steps to cross half of it.
+  // A skin of one radius to start with (see full_rebuild): at the kinematic time-step bound a
+  // particle flying at a neighbour needs at least two steps to cross half of it.
   skin_ = radius_max_;
 }
 
@@ -115,6 +115,16 @@ void ContactEffect::full_rebuild(const Model& model) {
   // Until a particle moves, its pairs are those within R_i + R_j + skin/2 (see below). The
   // grid serves the searches of moving particles until the next full rebuild, whose reach is
   // R_i + R_j + skin plus the slack of a resting partner's displacement.
+  // The skin follows the motion: R_max, and 1.6 R_max while full rebuilds come more often than
+  // every 20 force evaluations (a cloud flying apart, whose particles all move) until they come
+  // less often than every 80. 1.6 R_max is the most that keeps the second neighbours of a
+  // resting lattice (at 2 sqrt(2) R, sc and fcc) out of the lists (R_i + R_j + skin/2 <
+  // 2.83 R), which a compact impact would otherwise sweep at every step (docs/benchmarks.md).
+  // The forces do not depend on it (see partial_rebuild).
+  const bool rebuilt_before = !built_at_.empty();
+  if (rebuilt_before && evaluations_since_rebuild_ < 20) skin_ = cloud_skin * radius_max_;
+  if (rebuilt_before && evaluations_since_rebuild_ > 80) skin_ = radius_max_;
+  evaluations_since_rebuild_ = 0;
   const double margin = 0.5 * skin_;
   built_at_.clear();
   grid_.build(x, 2.0 * radius_max_ + (1.0 + resting_slack) * skin_);
@@ -244,6 +254,7 @@ void ContactEffect::add_forces(Model& model) {
   }
   const auto& p = model.particles;
   std::size_t n = p.size();
+  ++evaluations_since_rebuild_;
   if (built_at_.size() != n) {
     full_rebuild(model);
   } else {

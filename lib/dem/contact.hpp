@@ -41,6 +41,7 @@ class ContactEffect final : public Effect {
 
   [[nodiscard]] std::int64_t rebuilds() const { return rebuilds_; }
   [[nodiscard]] std::int64_t partial_rebuilds() const { return partial_rebuilds_; }
+  [[nodiscard]] double skin() const { return skin_; }
   [[nodiscard]] std::size_t bytes() const;
 
  private:
@@ -67,7 +68,9 @@ class ContactEffect final : public Effect {
   std::vector<double> stiffness_;     // k_i per particle, N/m
   std::vector<double> share_;         // repulsion share beta per particle (its body's, dem/shock.hpp)
   std::vector<double> inverse_mass_;  // 1/kg
-  double skin_ = 0;                   // m
+  double skin_ = 0;                   // m, R_max or cloud_skin R_max (full_rebuild)
+  static constexpr double cloud_skin = 1.6;
+  std::int64_t evaluations_since_rebuild_ = 0;
   double radius_max_ = 0, radius_min_ = 0;
   NeighbourGrid grid_;  // every particle at its position of the last full rebuild
   std::size_t capacity_ = 0;

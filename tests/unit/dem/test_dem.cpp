@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <random>
 
 #include "../../verification/dem_lattice.hpp"
 #include "dem/bond_failure.hpp"
@@ -272,6 +273,47 @@ TEST(Contact, PartialRebuildsGiveTheForcesOfAFreshList) {
   EXPECT_GT(counters[0].value, 0.0);  // contacts exist at the end
   std::printf("full rebuilds %lld, partial %lld\n", static_cast<long long>(contact->rebuilds()),
               static_cast<long long>(contact->partial_rebuilds()));
+}
+
+TEST(Contact, AWiderSkinInAnExpandingCloudKeepsTheForcesOfAFreshList) {
+  // An unbonded block flying apart (v = x / 2 us from its centre, plus a random jitter that
+  // makes pairs meet): every particle moves, full rebuilds come every few steps and the skin
+  // widens to 1.6 R_max. The forces must still be those of a list built from scratch.
+  Model m;
+  m.scene_name = "expanding";
+  m.scene_text = "version: 1\n";
+  m.materials = {demtest::aluminium_6061(0.02)};
+  demtest::add_body(m, demtest::box_body("block", "sc", 1e-4, Vec3(-0.6e-3, -0.6e-3, -0.6e-3), Vec3(0.6e-3, 0.6e-3, 0.6e-3)));
+  m.bonds = Bonds{};
+  std::mt19937 rng(3);
+  std::normal_distribution<double> jitter(0.0, 20.0);
+  for (std::size_t i = 0; i < m.particles.size(); ++i)
+    m.particles.velocity[i] = m.particles.position[i] / 2e-6 + Vec3(jitter(rng), jitter(rng), jitter(rng));
+  std::vector<std::unique_ptr<Effect>> effects;
+  effects.push_back(std::make_unique<ContactEffect>(m));
+  auto* contact = dynamic_cast<ContactEffect*>(effects.back().get());
+  Simulation sim(m, std::move(effects));
+  sim.compute_forces();
+  const double r_max = m.particles.radius[0];
+  int compared = 0, wide = 0, touching = 0;
+  for (int step = 1; step <= 300; ++step) {
+    sim.step(0.5 * sim.stable_dt());
+    if (step % 10 != 0) continue;
+    auto kept = m.particles.force;
+    m.particles.force.assign(m.particles.size(), Vec3::Zero());
+    ContactEffect fresh(m);
+    fresh.add_forces(m);
+    EXPECT_EQ(std::memcmp(kept.data(), m.particles.force.data(), kept.size() * sizeof(Vec3)), 0) << "step " << step;
+    m.particles.force = kept;
+    for (const Vec3& f : kept) touching += f.squaredNorm() > 0 ? 1 : 0;
+    ++compared;
+    if (contact->skin() > 1.5 * r_max) ++wide;
+  }
+  EXPECT_EQ(compared, 30);
+  EXPECT_GT(wide, 10) << "the skin should widen in the cloud";
+  EXPECT_GT(touching, 0) << "pairs should meet";
+  std::printf("full rebuilds %lld, partial %lld, checks with the wide skin %d\n",
+              static_cast<long long>(contact->rebuilds()), static_cast<long long>(contact->partial_rebuilds()), wide);
 }
 
 TEST(Bonds, FailureDecidedInTheForcePassMatchesTheSeparatePass) {
