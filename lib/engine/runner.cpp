@@ -1,5 +1,7 @@
 #include "engine/runner.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -104,6 +106,7 @@ void Runner::restore(const h5::File& file) {
   next_checkpoint_ = file.attr_double(s, "next_checkpoint");
   if (file.has_attr(s, "stable_dt")) resumed_stable_dt_ = file.attr_double(s, "stable_dt");
   wall_before_ = file.attr_double(s, "wall_seconds");
+  if (file.has_attr(s, "peak_resident_bytes")) peak_before_ = file.attr_double(s, "peak_resident_bytes");
   steps_before_ = file.attr_int(s, "steps");
   std::vector<EnergyTerm> terms;
   std::vector<Counter> counters;
@@ -275,6 +278,11 @@ void Runner::write_file(const std::filesystem::path& path, const Ledger& l) cons
     }
     double this_wall = clock_.seconds();
     double wall = wall_before_ + this_wall;
+    // The high-water mark of this process's resident memory (of rank 0 under MPI), and of the
+    // run it continues.
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    const double peak = std::max(peak_before_, 1024.0 * static_cast<double>(usage.ru_maxrss));
     f.create_group("/run");
     std::vector<std::string> names;
     std::vector<double> seconds;
@@ -293,6 +301,7 @@ void Runner::write_file(const std::filesystem::path& path, const Ledger& l) cons
     double points = static_cast<double>(model.particles.size() + model.mesh.node_count());
     double run_steps = static_cast<double>(model.step - steps_before_);
     f.set_attr("/run", "particle_steps_per_second", this_wall > 0 ? points * run_steps / this_wall : 0.0);
+    f.set_attr("/run", "peak_resident_bytes", peak);
     // What a restart needs beyond the model: accumulators, schedule, forces.
     const std::string s = "/run/state";
     f.create_group(s);
@@ -320,6 +329,7 @@ void Runner::write_file(const std::filesystem::path& path, const Ledger& l) cons
     f.set_attr(s, "next_checkpoint", next_checkpoint_);
     if (next_stable_dt_ > 0) f.set_attr(s, "stable_dt", next_stable_dt_);
     f.set_attr(s, "wall_seconds", wall);
+    f.set_attr(s, "peak_resident_bytes", peak);
     f.set_attr(s, "steps", model.step);
     auto write_pairs = [&](const std::string& prefix, const std::vector<std::pair<double, std::string>>& v) {
       std::vector<double> times;

@@ -125,6 +125,7 @@ class Runner {
   fragments::Census census_;
   std::vector<std::pair<double, std::string>> vtk_particles_, vtk_mesh_;  // (time, file name)
   double initial_total_ = 0;
+  double peak_before_ = 0;  // B, peak resident memory of the run a restart continues
   double energy_scale_ = 0;
   // Below the kinetic energy of the model's mass at 1 mm/s, energy created is taken as
   // rounding: a model at rest holds ~1e-16 J of bond energy from the rounding of its rest

@@ -103,7 +103,8 @@ def solver_cost(run):
             attrs = f["run"].attrs
             return {"particles": f["particles/position"].shape[0] if "particles/position" in f else 0,
                     "steps": int(attrs["steps"]), "wall": float(attrs["wall_seconds"]),
-                    "ranks": int(attrs["ranks"]), "rate": float(attrs["particle_steps_per_second"])}
+                    "ranks": int(attrs["ranks"]), "rate": float(attrs["particle_steps_per_second"]),
+                    "peak": float(attrs["peak_resident_bytes"]) if "peak_resident_bytes" in attrs else None}
     except (OSError, KeyError):
         return None
 
@@ -250,6 +251,7 @@ def markdown(stats_path, info, runs, experiment, title, figures):
                                                  for c in costs])
         row("solver wall time (s)", [fmt(c["wall"]) if c else "–" for c in costs])
         row("solver particle-steps per second", [fmt(c["rate"]) if c else "–" for c in costs])
+        row("solver peak memory (MB)", [fmt(c["peak"] / 1e6) if c and c["peak"] else "–" for c in costs])
     lines.append("")
     lines += [f"![Area-to-mass distribution]({figures['area_to_mass']})", "",
               f"![Delta-v distribution]({figures['delta_v']})", ""]

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "../../verification/dem_lattice.hpp"
 #include "core/error.hpp"
@@ -40,6 +41,15 @@ Model two_cubes() {
   return m;
 }
 
+// VmHWM of /proc/self/status, bytes.
+double resident_high_water_mark() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));
+  return 0.0;
+}
+
 RunOptions options_for(const fs::path& out, double t_end) {
   RunOptions o;
   o.output = out;
@@ -62,6 +72,7 @@ TEST(Runner, WritesHistoryTracersRunAndARestartableModel) {
   Simulation sim(m, create_effects(m, names));
   auto out = scratch("history.h5");
   Runner runner(sim, options_for(out, 0.5e-6));
+  const double hwm_before = resident_high_water_mark();
   auto summary = runner.run();
   EXPECT_GT(summary.steps, 10);
   EXPECT_DOUBLE_EQ(m.time, 0.5e-6);
@@ -86,6 +97,11 @@ TEST(Runner, WritesHistoryTracersRunAndARestartableModel) {
   EXPECT_EQ(f.attr_strings("/run", "effects"), names);
   EXPECT_EQ(f.attr_doubles("/run", "effect_seconds").size(), 3u);
   EXPECT_GT(f.attr_double("/run", "particle_steps_per_second"), 0.0);
+  // The high-water mark the kernel reports for this process, in bytes: at least what it was
+  // before the run, at most what it is now.
+  const double peak = f.attr_double("/run", "peak_resident_bytes");
+  EXPECT_GE(peak, hwm_before);
+  EXPECT_LE(peak, resident_high_water_mark());
   // Momentum: no external force acts, so it is the initial one to round-off.
   Vec3 p0 = history.momentum.front();
   EXPECT_LT((history.momentum.back() - p0).norm(), 1e-12 * p0.norm());
