@@ -482,10 +482,10 @@ void Runner::check_state() {
   for (const auto& t : l.terms) scale += std::abs(t.value);
   energy_scale_ = std::max(energy_scale_, scale);
   double created = l.total() - initial_total_;
-  if (!std::isfinite(created) || created > options_.energy_tolerance * std::max(energy_scale_, rounding_energy())) {
+  if (!std::isfinite(created) || created > options_.energy_tolerance * std::max(energy_scale_, rounding_energy_)) {
     std::ostringstream what;
     what << "energy grew by " << created << " J, more than " << options_.energy_tolerance << " of the largest energy "
-         << energy_scale_ << " J held so far";
+         << std::max(energy_scale_, rounding_energy_) << " J held so far";
     std::string culprit = fastest();
     fail(what.str(), culprit);
   }
@@ -507,15 +507,6 @@ void Runner::check_state() {
   good_step_ = model.step;
 }
 
-double Runner::rounding_energy() const {
-  const Model& m = sim_.model();  // the global model, on every rank
-  double mass = 0;
-  for (double x : m.particles.mass) mass += x;
-  for (double x : m.mesh.node_mass) mass += x;
-  for (double x : m.masspoints.mass) mass += x;
-  return 0.5 * mass * rounding_speed * rounding_speed;
-}
-
 RunSummary Runner::run() {
   // The stepping state: the global model, or this rank's local model in an MPI run.
   Model& model = parallel_ ? parallel_->local_model() : sim_.model();
@@ -523,6 +514,14 @@ RunSummary Runner::run() {
   const double t_end = options_.t_end;
   Activity activity("running the model from t = " + log::format_quantity(model.time, "s") + " to " +
                     log::format_quantity(t_end, "s") + " for " + options_.output.string());
+  {
+    const Model& m = sim_.model();  // the global model, on every rank
+    double mass = 0;
+    for (double x : m.particles.mass) mass += x;
+    for (double x : m.mesh.node_mass) mass += x;
+    for (double x : m.masspoints.mass) mass += x;
+    rounding_energy_ = 0.5 * mass * rounding_speed * rounding_speed;
+  }
   if (!restored_) {
     if (parallel_) {
       parallel_->apply_prescribed_velocities();

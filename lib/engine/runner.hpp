@@ -132,7 +132,7 @@ class Runner {
   // lengths, which a bound relative to the energy held alone would call a blow-up. A real
   // instability grows exponentially and passes it within a few steps.
   static constexpr double rounding_speed = 1e-3;  // m/s
-  [[nodiscard]] double rounding_energy() const;
+  double rounding_energy_ = 0;                    // J, of the model's mass at the start of run()
   double next_output_ = 0;
   double next_probe_ = 0;
   std::int64_t probed_step_ = -1;       // the step of the last probe

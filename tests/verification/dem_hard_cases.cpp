@@ -124,8 +124,9 @@ TEST(DemHardCases, OneParticleThickPlate) {
 // which the contact's kinematic bound takes from the pair (dem/approach_bound.hpp). At the
 // default dt_safety 0.5 the energy error is bounded but not small (9 % measured): the contact
 // stiffness bound comes from the last force evaluation and lags a compression this fast, as
-// near the stability limit of the dt99 case below; it falls as dt^2 once below it (0.28 % at
-// dt_safety 0.25, 0.07 % at 0.125).
+// near the stability limit of the dt99 case below, so it is held to that case's 25 %. It falls
+// as dt^2 once below the limit (0.28 % at dt_safety 0.25, 0.07 % at 0.125), and at 0.25 it is
+// held to the 1 % of a smooth impact's O(dt^2) error (reference-data §4, test_runner).
 TEST(DemHardCases, SpheresHeadOnClosingAt15KilometresPerSecond) {
   auto head_on = [] {
     Material al = demtest::aluminium_6061(0.03);
