@@ -235,6 +235,9 @@ struct RunSettings {
   std::string hourglass = "viscous";            // FEM hourglass control form: viscous | stiffness
   std::optional<double> hourglass_coefficient;  // Q_hg; none: the form's default (docs/fem.md)
   double masspoint_damping = 1;     // damping ratio of the debris-wall contact; 0: elastic (docs/fem.md)
+  // Share of the debris-wall dashpot's work that heats the struck element (0: none); no value:
+  // the shock partition Z_p / (Z_p + Z_t) of the two materials (docs/fem.md, "Impact heating").
+  std::optional<double> impact_heating = 0.0;
 };
 
 struct Model {

@@ -826,8 +826,9 @@ Ledger Decomposition::ledger() const {
   return l;
 }
 
-void Decomposition::restore(const std::vector<EnergyTerm>& terms, const ExactSum& boundary_work) {
-  for (const auto& e : sim_->effects()) e->restore(terms, {});
+void Decomposition::restore(const std::vector<EnergyTerm>& terms, const std::vector<Counter>& counters,
+                            const ExactSum& boundary_work) {
+  for (const auto& e : sim_->effects()) e->restore(terms, counters);
   sim_->set_boundary_work(boundary_work);
 }
 

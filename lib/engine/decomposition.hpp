@@ -108,7 +108,8 @@ class Decomposition {
   [[nodiscard]] Ledger ledger() const;
   // Continues the accumulated energies of a restart (dissipation, boundary work). Called on
   // one rank only: the others' partial sums start at zero, and the sum over ranks is exact.
-  void restore(const std::vector<EnergyTerm>& terms, const ExactSum& boundary_work);
+  void restore(const std::vector<EnergyTerm>& terms, const std::vector<Counter>& counters,
+               const ExactSum& boundary_work);
 
   // Collectives for the instability checks, in global particle order like the serial ones:
   // the lowest global index of a particle with a non-finite position or velocity (-1: none);

@@ -128,9 +128,16 @@ void Runner::restore(const h5::File& file) {
   restored_terms_ = terms;
   auto counter_names = file.attr_strings(s, "counter_names");
   auto counter_values = file.attr_doubles(s, "counter_values");
-  for (std::size_t k = 0; k < counter_names.size() && k < counter_values.size(); ++k)
+  for (std::size_t k = 0; k < counter_names.size() && k < counter_values.size(); ++k) {
     counters.push_back({counter_names[k], counter_values[k]});
+    const std::string exact = s + "/exact_counter/" + counter_names[k];
+    if (file.exists(exact)) {
+      auto words = file.read<std::int64_t>(exact);
+      counters.back().exact = ExactSum::from_words(words.data(), words.size());
+    }
+  }
   for (const auto& e : sim_.effects()) e->restore(terms, counters);
+  restored_counters_ = counters;
   auto read_pairs = [&](const std::string& prefix, std::vector<std::pair<double, std::string>>& out) {
     if (!file.has_attr(s, prefix + "_times")) return;
     auto times = file.attr_doubles(s, prefix + "_times");
@@ -154,7 +161,7 @@ void Runner::distribute(Decomposition& decomposition, const MpiContext& mpi) {
   mpi_ = &mpi;
   // A restart's accumulated energies continue on rank 0; the other ranks' partial sums start
   // at zero (the sums over ranks are exact, so where a term is booked does not matter).
-  if (restored_ && mpi.is_root()) decomposition.restore(restored_terms_, sim_.boundary_work_sum());
+  if (restored_ && mpi.is_root()) decomposition.restore(restored_terms_, restored_counters_, sim_.boundary_work_sum());
 }
 
 Ledger Runner::ledger() const {
@@ -318,6 +325,8 @@ void Runner::write_file(const std::filesystem::path& path, const Ledger& l) cons
     f.set_attr(s, "term_names", term_names);
     for (const auto& t : l.terms)
       if (t.exact) f.write(s + "/exact/" + t.name, t.exact->words());
+    for (const auto& c : l.counters)
+      if (c.exact) f.write(s + "/exact_counter/" + c.name, c.exact->words());
     f.set_attr(s, "term_values", term_values);
     f.set_attr(s, "counter_names", counter_names);
     f.set_attr(s, "counter_values", counter_values);

@@ -117,6 +117,7 @@ class Runner {
   Decomposition* parallel_ = nullptr;
   const MpiContext* mpi_ = nullptr;
   std::vector<EnergyTerm> restored_terms_;  // the accumulated energies a restart continues
+  std::vector<Counter> restored_counters_;  // and the counters kept as exact sums
   std::int64_t synced_step_ = -1;       // MPI: the step of the state last gathered on rank 0
   mutable double ledger_seconds_ = 0;   // wall time evaluating (MPI: and reducing) the ledger
   RunOptions options_;

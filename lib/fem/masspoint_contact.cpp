@@ -61,8 +61,24 @@ double MasspointContact::face_stiffness(const Mesh& mesh, const Face& face) cons
   return penalty_scale * mat.bulk_modulus * std::cbrt(solid_->reference_volume[face.element]);
 }
 
+// The share of an impact's heat that stays in the wall. In the shock of two half-spaces the
+// pressure P is the same on either side and each material's specific internal energy rises by
+// half its particle velocity squared (Rankine–Hugoniot), so the target is heated at the rate
+// P u_t / 2 and the impactor at P u_p / 2, u_t + u_p = v: the target's share is u_t / v =
+// Z_p / (Z_p + Z_t) with the acoustic impedances Z = rho c = sqrt(rho K) (1/2 for like materials).
+double MasspointContact::heating_share(const Model& model, std::size_t point, std::size_t element) const {
+  if (model.run.impact_heating) return *model.run.impact_heating;
+  const auto& wall = solid_->materials[static_cast<std::size_t>(model.mesh.element_material[element])];
+  const double z_t = std::sqrt(wall.density * wall.bulk_modulus);
+  double z_p = point_impedance_[static_cast<std::size_t>(model.particles.material[point])];
+  if (!(z_p > 0)) z_p = z_t;
+  return z_p / (z_p + z_t);
+}
+
 MasspointContact::MasspointContact(Model& model)
     : solid_(attach_solid(model)), damping_ratio_(model.run.masspoint_damping) {
+  for (const auto& m : model.materials)
+    point_impedance_.push_back(m.youngs_modulus > 0 && m.density > 0 ? std::sqrt(m.density * m.bulk_modulus()) : 0.0);
   const auto& p = model.particles;
   const auto free_dem = free_dem_bodies(model);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -133,40 +149,63 @@ void MasspointContact::rebuild_surface(const Model& model) {
 void MasspointContact::add_forces(Model& model) {
   if (surface_version_ != solid_->topology_version) rebuild_surface(model);
   std::swap(previous_pushes_, pushes_);
+  std::swap(previous_pair_dashpots_, pair_dashpots_);
   find_contacts(model);
   // The work of a half kick by a force f that takes a velocity from v to v' is exactly
   // dt/2 f . (v + v') / 2, whatever dt does from step to step. Here, between the two kicks
   // of a step, the previous forces have acted from the step's start and the present ones
   // are about to act from these (half-step) velocities.
   step_power_.clear();
-  append_power(model, previous_pushes_, step_power_);
-  append_power(model, pushes_, step_power_);
+  append_power(model, previous_pushes_, previous_pair_dashpots_, step_power_);
+  append_power(model, pushes_, pair_dashpots_, step_power_);
   if (!evaluated_) {
     // The first evaluation: at the start of the run or of a restart, at full-step velocities.
     start_power_.clear();
-    append_power(model, pushes_, start_power_);
+    append_power(model, pushes_, pair_dashpots_, start_power_);
     accounted_energy_ = pair_energy_;
     evaluated_ = true;
   }
 }
 
-void MasspointContact::append_power(const Model& model, const std::vector<Push>& pushes, Power& out) const {
+void MasspointContact::append_power(const Model& model, const std::vector<Push>& pushes,
+                                    const std::vector<PairDashpot>& pairs, Power& out) const {
   for (const auto& push : pushes)
     if (push.node ? books_node(push.index) : books(push.index)) {
       const Vec3& v = push.node ? model.mesh.node_velocity[push.index] : model.particles.velocity[push.index];
       out.penalty.push_back((push.force - push.dashpot).dot(v));
       out.dashpot.push_back(push.dashpot.dot(v));
     }
+  // A pair's dashpot power on the relative motion of its point and the face's closest point:
+  // summed over the pairs, the dashpot terms above.
+  for (const auto& pd : pairs) {
+    if (!(pd.share > 0)) continue;
+    Vec3 relative = model.particles.velocity[pd.point];
+    for (int v = 0; v < 3; ++v) relative -= pd.weight[v] * model.mesh.node_velocity[pd.node[v]];
+    out.heating.emplace_back(pd.element, pd.share * pd.force.dot(relative));
+  }
 }
 
 // released += -(work of the penalty forces) - (change of the stored energy), term by term;
 // impact += -(work of the dashpot forces). The work of the step is dt/4 times the power of
 // the previous forces at the step's start and half-step velocities and of the present ones
 // at the half-step and end velocities (the two half kicks, exactly).
-void MasspointContact::book_released(double dt) {
+// The heat: the same work per pair, its share into the face's element (not into one that eroded
+// in the step: its energy has been booked). Every rank that holds the element and evaluates the
+// pair's point heats its copy alike; the element's booker moves the heat from impact into the
+// element's energy (it holds a node of the element, so it evaluates every point on its faces).
+void MasspointContact::book_released(Model& model, double dt) {
   for (const Power* power : {&start_power_, &step_power_}) {
     for (double w : power->penalty) released_.add(-0.25 * dt * w);
     for (double w : power->dashpot) impact_.add(-0.25 * dt * w);
+    for (const auto& [e, w] : power->heating) {
+      const double heat = -0.25 * dt * w;
+      if (model.mesh.eroded[e] || heat == 0) continue;
+      model.mesh.internal_energy[e] += heat;
+      if (solid_->books(e)) {
+        impact_.add(-heat);
+        heat_.add(heat);
+      }
+    }
   }
   for (double e : accounted_energy_) released_.add(e);
   for (double e : pair_energy_) released_.add(-e);
@@ -178,10 +217,9 @@ bool MasspointContact::after_step(Model& model, double dt) {
   // for a conservative penalty; what is not, left the surface with a jump of the contact set.
   // The present forces at the step's end velocities close the step and open the next.
   Power end;
-  append_power(model, pushes_, end);
-  step_power_.penalty.insert(step_power_.penalty.end(), end.penalty.begin(), end.penalty.end());
-  step_power_.dashpot.insert(step_power_.dashpot.end(), end.dashpot.begin(), end.dashpot.end());
-  book_released(dt);
+  append_power(model, pushes_, pair_dashpots_, end);
+  step_power_.append(end);
+  book_released(model, dt);
   start_power_ = std::move(end);
   step_power_.clear();
   if (surface_version_ == solid_->topology_version) return false;
@@ -201,9 +239,9 @@ bool MasspointContact::after_step(Model& model, double dt) {
   }
   rebuild_surface(model);
   find_contacts(model);
-  book_released(0.0);  // the energy of the pairs that went or came with the surface
+  book_released(model, 0.0);  // the energy of the pairs that went or came with the surface
   start_power_.clear();
-  append_power(model, pushes_, start_power_);
+  append_power(model, pushes_, pair_dashpots_, start_power_);
   return false;
 }
 
@@ -215,6 +253,7 @@ void MasspointContact::find_contacts(Model& model) {
   pair_dt_ = std::numeric_limits<double>::infinity();
   pushes_.clear();
   before_.clear();
+  pair_dashpots_.clear();
   ++evaluation_;
   // The pairs of the previous evaluation (sorted), and those of this one.
   std::vector<std::array<std::int64_t, 2>> previous_pair;
@@ -416,6 +455,11 @@ void MasspointContact::find_contacts(Model& model) {
       dashpot_on_point += f_dashpot;
       for (int v = 0; v < 3; ++v)
         push_to(static_cast<std::size_t>(face.node[tri[best_tri][v]]), true, -best_w[v] * f, -best_w[v] * f_dashpot);
+      if (dashpot != 0) {
+        PairDashpot pd{face.element, i, {}, best_w, f_dashpot, heating_share(model, i, face.element)};
+        for (int v = 0; v < 3; ++v) pd.node[v] = static_cast<std::size_t>(face.node[tri[best_tri][v]]);
+        pair_dashpots_.push_back(pd);
+      }
       if (booked) {
         const double e = 0.5 * k * best_depth * best_depth;
         pair_energy_.push_back(e);
@@ -503,12 +547,15 @@ void MasspointContact::report(const Model&, std::vector<EnergyTerm>& terms, std:
   terms.push_back({"masspoint_contact_released", released_.value(), EnergyTerm::Kind::dissipated, released_});
   terms.push_back({"masspoint_impact", impact_.value(), EnergyTerm::Kind::dissipated, impact_});
   counters.push_back({"masspoint_contacts", static_cast<double>(contacts_)});
+  counters.push_back({"impact_heat", heat_.value(), heat_});
 }
 
-void MasspointContact::restore(const std::vector<EnergyTerm>& terms, const std::vector<Counter>&) {
+void MasspointContact::restore(const std::vector<EnergyTerm>& terms, const std::vector<Counter>& counters) {
   for (const auto& t : terms)
     if (t.name == "masspoint_contact_released") released_ = t.exact ? *t.exact : ExactSum(t.value);
     else if (t.name == "masspoint_impact") impact_ = t.exact ? *t.exact : ExactSum(t.value);
+  for (const auto& c : counters)
+    if (c.name == "impact_heat") heat_ = c.exact ? *c.exact : ExactSum(c.value);
 }
 
 }  // namespace shard::fem

@@ -24,7 +24,11 @@
 // pulls (k (r - d) + c v_approach >= 0), so at z = 1 a point leaves a resting face at e^-2 =
 // 0.135 of its approach speed, at z = 0 the contact is elastic. The dashpot's work is the
 // dissipated term `masspoint_impact`: the heat, melt and cratering of debris and wall below
-// the scale of the elements.
+// the scale of the elements, of which the wall may keep a share h (`run.impact_heating`, off
+// unless set): each pair's dashpot work, times h, heats the element of its face (its internal
+// energy, so its temperature and EOS pressure), and `masspoint_impact` keeps the rest; h may be
+// the shock partition Z_p / (Z_p + Z_t), Z = sqrt(rho K) of the point's and the element's
+// material (1/2 when the point has no elastic constants); docs/fem.md, "Impact heating".
 // A face that erosion uncovers under a sphere is already penetrated: its pair starts with an
 // offset, the part of that penetration beyond the depth the sphere had against the surface at
 // the previous evaluation (f = k (depth - offset), the offset shrinking with the depth), so the
@@ -92,7 +96,8 @@ class MasspointContact : public Effect {
   void rebuild_surface(const Model& model);
   // The sphere-face penetrations at the current positions: forces, pair_energy_, contacts_, pushes_.
   void find_contacts(Model& model);
-  void book_released(double dt);  // the step's released energy (see above), exact
+  // The step's released energy (see above), exact, and its impact heat into the elements.
+  void book_released(Model& model, double dt);
 
   std::shared_ptr<Solid> solid_;
   std::vector<std::size_t> points_;  // particle indices of the mass points
@@ -119,26 +124,49 @@ class MasspointContact : public Effect {
     Vec3 dashpot = Vec3::Zero();  // N, the dashpot's share of force
   };
   std::vector<Push> pushes_, previous_pushes_;
+  // The dashpot force of each pair of the last and the previous evaluation (on the point; its
+  // nodes take -w times it), for the heat its work puts into the face's element.
+  struct PairDashpot {
+    std::size_t element, point;
+    std::array<std::size_t, 3> node;
+    std::array<double, 3> weight;
+    Vec3 force;    // N
+    double share;  // of the work that heats the element
+  };
+  std::vector<PairDashpot> pair_dashpots_, previous_pair_dashpots_;
   // The forces of points and nodes before this effect added its pushes (once per index), so
   // that a rebuild of the surface after erosion gives the bits a fresh evaluation would.
   std::vector<Push> before_;
   std::vector<std::int64_t> node_seen_, point_seen_;  // evaluation that saved the index
   std::int64_t evaluation_ = 0;
   // The power of the booked pushes' penalty and dashpot parts at some velocities, term by term.
+  // heating: per pair, its element and the share of its dashpot's power that heats it.
   struct Power {
     std::vector<double> penalty, dashpot;  // W
+    std::vector<std::pair<std::size_t, double>> heating;
     void clear() {
       penalty.clear();
       dashpot.clear();
+      heating.clear();
+    }
+    void append(const Power& other) {
+      penalty.insert(penalty.end(), other.penalty.begin(), other.penalty.end());
+      dashpot.insert(dashpot.end(), other.dashpot.begin(), other.dashpot.end());
+      heating.insert(heating.end(), other.heating.begin(), other.heating.end());
     }
   };
-  void append_power(const Model& model, const std::vector<Push>& pushes, Power& out) const;
+  void append_power(const Model& model, const std::vector<Push>& pushes, const std::vector<PairDashpot>& pairs,
+                    Power& out) const;
   Power start_power_;  // the present pushes at the velocities of the step's start
   Power step_power_;   // the previous and present pushes at the half-step velocities
   std::vector<double> pair_energy_, accounted_energy_;  // J, booked pairs now (the stored energy) and at the last booked step
   bool evaluated_ = false;            // accounted_energy_ holds a state
   ExactSum released_;                 // J, ledger term masspoint_contact_released
   ExactSum impact_;                   // J, ledger term masspoint_impact
+  ExactSum heat_;                     // J, what the impacts put into the booked elements (counter impact_heat)
+  std::vector<double> point_impedance_;  // sqrt(rho K) per model material, 0 without elastic constants
+  // Share of a pair's dashpot work that heats the element: run.impact_heating or the partition.
+  [[nodiscard]] double heating_share(const Model& model, std::size_t point, std::size_t element) const;
   double damping_ratio_;              // z of the normal dashpot, run.masspoint_damping
   std::vector<double> depth_, previous_depth_;  // m, deepest pair of each particle, last evaluations
 };

@@ -188,6 +188,10 @@ void write_config(h5::File& f, const Model& model) {
   f.set_attr("/config", "parameters", parameters);
   if (model.run.hourglass_coefficient) f.set_attr("/config", "hourglass_coefficient", *model.run.hourglass_coefficient);
   f.set_attr("/config", "masspoint_damping", model.run.masspoint_damping);
+  std::ostringstream share;  // every bit of the share, or the rule
+  share.precision(17);
+  share << model.run.impact_heating.value_or(0.0);
+  f.set_attr("/config", "impact_heating", model.run.impact_heating ? share.str() : std::string("shock_partition"));
 }
 
 // A value as the messages print it: six significant digits, "nan" and "inf" as such.
@@ -240,6 +244,20 @@ void read_config(const h5::File& f, Model& model) {
   if (f.has_attr("/config", "masspoint_damping"))
     model.run.masspoint_damping =
         checked_attr(f, "/config", "masspoint_damping", non_negative_finite, "finite and not negative");
+  // A file without the key heats nothing, as a scene without it.
+  if (f.has_attr("/config", "impact_heating")) {
+    const std::string heating = f.attr_string("/config", "impact_heating");
+    if (heating == "shock_partition") {
+      model.run.impact_heating.reset();
+    } else {
+      char* end = nullptr;
+      const double share = std::strtod(heating.c_str(), &end);
+      if (end == heating.c_str() || *end != '\0' || !(share >= 0 && share <= 1))
+        throw InputError(f.path().string() + ": /config attribute 'impact_heating' is '" + heating +
+                         "' (a share in [0, 1] or shock_partition)");
+      model.run.impact_heating = share;
+    }
+  }
 }
 
 template <class T> void require_rows(const h5::File& f, const std::string& path, const std::vector<T>& v, std::size_t n) {

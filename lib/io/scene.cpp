@@ -168,7 +168,7 @@ BodySpec parse_body(const Node& n, const std::filesystem::path& base_dir) {
 
 RunSettings parse_run(const Node& n) {
   n.expect_map({"t_end", "dt_safety", "output_every", "probe_every", "dt", "hourglass", "hourglass_coefficient",
-                "masspoint_damping"});
+                "masspoint_damping", "impact_heating"});
   RunSettings r;
   r.t_end = n.quantity_or("t_end", dim::time, 0.0);
   if (r.t_end < 0) n.at("t_end").fail("must not be negative");
@@ -193,6 +193,14 @@ RunSettings parse_run(const Node& n) {
   }
   r.masspoint_damping = n.quantity_or("masspoint_damping", dim::none, r.masspoint_damping);
   if (!(r.masspoint_damping >= 0)) n.at("masspoint_damping").fail("must not be negative");
+  if (auto h = n.find("impact_heating")) {
+    if (h->is_scalar() && h->as_string() == "shock_partition") {
+      r.impact_heating.reset();
+    } else {
+      r.impact_heating = h->as_quantity(dim::none);
+      if (!(*r.impact_heating >= 0 && *r.impact_heating <= 1)) h->fail("must lie in [0, 1] or be shock_partition");
+    }
+  }
   return r;
 }
 

@@ -112,6 +112,19 @@ TEST(PlateRanks, DebrisAcrossTheSlabBoundaryGivesTheSamePlate) {
     auto a = io::open_shard_file(one), b = io::open_shard_file(other);
     expect_same_datasets<Vec3>(a, b, {"/particles/position", "/particles/velocity"});
   }
+  // With the impact heat (docs/fem.md): the heat of a pair goes into its face's element on
+  // every rank that holds both, booked by the element's booker; the same bits again, and the
+  // heat's exact sum continues across the restart.
+  auto heated_model = scratch("debris-heated-model.h5");
+  write_changed_model(model, heated_model, [](Model& m) { m.run.impact_heating.reset(); });
+  auto [hot1, hot2, hot_again] = run_on_one_and_two_ranks(
+      "shard-plate", "heated", heated_model.string() + " --debris " + debris.string(), "0.25 us");
+  EXPECT_GT(io::open_shard_file(hot2).read<double>("/history/impact_heat").back(), 0.1);
+  for (const auto& other : {hot2, hot_again}) {
+    expect_same_plate(hot1, other);
+    auto a = io::open_shard_file(hot1), b = io::open_shard_file(other);
+    expect_same_datasets<Vec3>(a, b, {"/particles/position", "/particles/velocity"});
+  }
   fs::remove_all(model.parent_path());
 }
 

@@ -116,10 +116,19 @@ TEST(FemPlateImpact, SteelSpherePerforatesAt5kms) {
 // d = v t e^(-w t) and the force k d + 2 w m d' = m w v e^(-w t) (2 - w t) vanishes at w t = 2,
 // where d' = -v e^(-2): the coefficient of restitution is e^-2 = 0.1353. At z = 0 it is 1.
 // The kinetic energy the point loses is the dashpot's work, the ledger term `masspoint_impact`.
-double rebound_from_a_held_plate(double damping_ratio, double dt_safety, double* impact_share = nullptr) {
+// Held nodes do not deform, so the plate's internal energy is the impact heat alone.
+struct Rebound {
+  double restitution = 0;
+  double impact = 0;  // masspoint_impact, of the point's initial kinetic energy
+  double heat = 0;    // the plate's internal energy, of the same
+};
+
+Rebound rebound_from_a_held_plate(double damping_ratio, double dt_safety, std::optional<double> heating = {},
+                                  const Material* point_material = nullptr) {
   Model model = testing::box_model(testing::al6061(), Vec3(-2e-3, -2e-3, -1e-3), Vec3(2e-3, 2e-3, 0), 4, 4, 1);
   model.run.masspoint_damping = damping_ratio;
   model.run.dt_safety = dt_safety;
+  model.run.impact_heating = heating;
   BoundaryCondition held;
   held.name = "held";
   for (std::size_t n = 0; n < model.mesh.node_count(); ++n) held.nodes.push_back(static_cast<Index>(n));
@@ -135,35 +144,73 @@ double rebound_from_a_held_plate(double damping_ratio, double dt_safety, double*
   debris.fragment[0] = 0;
   add_debris(model, debris);
   const std::size_t point = model.particles.size() - 1;
+  if (point_material) {
+    Material& m = model.materials[static_cast<std::size_t>(model.particles.material[point])];
+    m.youngs_modulus = point_material->youngs_modulus;
+    m.poisson_ratio = point_material->poisson_ratio;
+    m.density = point_material->density;
+  }
   Simulation sim(model, create_effects(model, select_effects(model)));
   sim.compute_forces();
   const double initial = sim.ledger().kinetic;
   while (model.particles.position[point][2] < radius + 2e-6 || model.particles.velocity[point][2] < 0)
     sim.step(sim.choose_dt());
-  if (impact_share) *impact_share = sim.ledger().value("masspoint_impact") / initial;
-  return model.particles.velocity[point][2] / speed;
+  const Ledger end = sim.ledger();
+  return {model.particles.velocity[point][2] / speed, end.value("masspoint_impact") / initial,
+          end.value("internal_energy") / initial};
 }
 
 TEST(FemPlateImpact, MassPointReboundsFromAHeldPlateAtTheDashpotsRestitution) {
-  double share = 0, share_fine = 0;
-  const double critical = rebound_from_a_held_plate(1.0, 0.5, &share), elastic = rebound_from_a_held_plate(0.0, 0.5);
-  const double critical_fine = rebound_from_a_held_plate(1.0, 0.05, &share_fine);
-  const double elastic_fine = rebound_from_a_held_plate(0.0, 0.05);
-  std::printf("held plate: restitution %.4f at z = 1 (dashpot work %.4f of the impact energy), %.4f at z = 0; "
-              "at a tenth of the step %.4f (%.4f), %.4f\n",
-              critical, share, elastic, critical_fine, share_fine, elastic_fine);
+  const Rebound critical = rebound_from_a_held_plate(1.0, 0.5), elastic = rebound_from_a_held_plate(0.0, 0.5);
+  const Rebound critical_fine = rebound_from_a_held_plate(1.0, 0.05);
+  const Rebound elastic_fine = rebound_from_a_held_plate(0.0, 0.05);
+  std::printf(
+      "held plate: restitution %.4f at z = 1 (dashpot work %.4f of the impact energy), %.4f at z = 0; "
+      "at a tenth of the step %.4f (%.4f), %.4f\n",
+      critical.restitution, critical.impact + critical.heat, elastic.restitution, critical_fine.restitution,
+      critical_fine.impact + critical_fine.heat, elastic_fine.restitution);
   // At a tenth of the default step the contact lasts about 50 steps and the restitution is
   // the analytic one to the step's first-order share (measured -2.9 %, +0.01 %).
-  EXPECT_NEAR(critical_fine, std::exp(-2.0), 0.05 * std::exp(-2.0));
-  EXPECT_NEAR(elastic_fine, 1.0, 0.005);
+  EXPECT_NEAR(critical_fine.restitution, std::exp(-2.0), 0.05 * std::exp(-2.0));
+  EXPECT_NEAR(elastic_fine.restitution, 1.0, 0.005);
   // At the default step (dt_safety 0.5) it lasts about five: the contact begins between two
   // steps, a first-order error of the penalty's onset (measured -10 % at z = 1, +3.6 % at z = 0).
-  EXPECT_NEAR(critical, std::exp(-2.0), 0.15 * std::exp(-2.0));
-  EXPECT_NEAR(elastic, 1.0, 0.05);
-  // What the point lost went to the dashpot: the ledger books it (the rest is the released
-  // term's share, the penalty's work estimate; measured 0.0002 at the fine step, 0.02 at the default).
-  EXPECT_NEAR(share_fine, 1 - critical_fine * critical_fine, 0.002);
-  EXPECT_NEAR(share, 1 - critical * critical, 0.03);
+  EXPECT_NEAR(critical.restitution, std::exp(-2.0), 0.15 * std::exp(-2.0));
+  EXPECT_NEAR(elastic.restitution, 1.0, 0.05);
+  // What the point lost went to the dashpot: the ledger books it, as impact dissipation and
+  // as the plate's heat (the rest is the released term's share, the penalty's work estimate;
+  // measured 0.0002 at the fine step, 0.02 at the default).
+  EXPECT_NEAR(critical_fine.impact + critical_fine.heat, 1 - critical_fine.restitution * critical_fine.restitution,
+              0.002);
+  EXPECT_NEAR(critical.impact + critical.heat, 1 - critical.restitution * critical.restitution, 0.03);
+  EXPECT_EQ(elastic_fine.heat, 0.0);  // no dashpot, no heat
+}
+
+// The impact heat: debris without elastic constants heats an aluminium wall with half of what
+// the dashpot dissipates (the shock partition Z_p / (Z_p + Z_t) of like materials, docs/fem.md),
+// steel debris with Z_steel / (Z_steel + Z_Al) (0.72), a given share with that share,
+// none at 0. Heat and dissipation are booked from the same work of the two half kicks per pair,
+// so the share holds to round-off at any step.
+TEST(FemPlateImpact, ImpactHeatIsTheWallsShareOfTheDashpotsWork) {
+  const Material al = testing::al6061(), steel = testing::steel4340();
+  const double z_al = std::sqrt(al.density * al.bulk_modulus()),
+               z_steel = std::sqrt(steel.density * steel.bulk_modulus());
+  for (const double dt_safety : {0.05, 0.5}) {
+    const Rebound like = rebound_from_a_held_plate(1.0, dt_safety);
+    const Rebound unlike = rebound_from_a_held_plate(1.0, dt_safety, {}, &steel);
+    const Rebound given = rebound_from_a_held_plate(1.0, dt_safety, 0.8);
+    const Rebound none = rebound_from_a_held_plate(1.0, dt_safety, 0.0);
+    std::printf("dt_safety %.2f: heat share %.6f (no elastic constants), %.6f (steel), %.6f (given 0.8), %.1f (0)\n",
+                dt_safety, like.heat / (like.heat + like.impact), unlike.heat / (unlike.heat + unlike.impact),
+                given.heat / (given.heat + given.impact), none.heat / (none.heat + none.impact));
+    EXPECT_NEAR(like.heat / (like.heat + like.impact), 0.5, 1e-9);
+    EXPECT_NEAR(unlike.heat / (unlike.heat + unlike.impact), z_steel / (z_steel + z_al), 1e-9);
+    EXPECT_NEAR(given.heat / (given.heat + given.impact), 0.8, 1e-9);
+    EXPECT_EQ(none.heat, 0.0);
+    EXPECT_GT(like.heat, 0.4);  // of the impact energy: half of the 96-98 % the dashpot takes
+    // Heating moves energy within the ledger; the point's rebound does not change.
+    EXPECT_EQ(like.restitution, none.restitution);
+  }
 }
 
 TEST(FemPlateImpact, SteelSphereDoesNotPerforateAt200msAndMomentumIsConserved) {

@@ -81,6 +81,30 @@ TEST(FemPlateTool, SphereFromAfarPerforatesAndTheRunRestartsBitIdentical) {
   EXPECT_EQ(f.attr_doubles("/damage", "axis_point"), g.attr_doubles("/damage", "axis_point"));
 }
 
+// With the impact heat (the shock partition, docs/fem.md "Impact heating") the run restarts bit
+// for bit too: the heat is element state, its exact sum (the counter impact_heat) continues
+// from the checkpoint's words.
+TEST(FemPlateTool, WithImpactHeatTheRunRestartsBitIdentical) {
+  fs::path dir = work_dir("heated");
+  Model model = plate(4);
+  model.run.impact_heating.reset();
+  write_file(dir / "model.h5", model, "model");
+  write_file(dir / "fragments.h5", debris(1, 5000, 50e-3, 0, 0.5e-3, 7830), "fragments");
+  std::string common = (dir / "model.h5").string() + " --debris " + (dir / "fragments.h5").string();
+  const std::string schedule = " --t-end '11.5 us' --output-every '0.25 us' --checkpoint-every '10.6 us'";
+  ASSERT_EQ(run_tool(common + " -o " + (dir / "plate.h5").string() + schedule), 0);
+  ASSERT_EQ(run_tool(common + " -o " + (dir / "rest.h5").string() + " --restart " +
+                     (dir / "plate.checkpoint.h5").string() + schedule),
+            0);
+  auto f = io::open_shard_file(dir / "plate.h5"), g = io::open_shard_file(dir / "rest.h5");
+  const auto heat = f.read<double>("/history/impact_heat");
+  ASSERT_FALSE(heat.empty());
+  EXPECT_GT(heat.back(), 1.0);  // J, of the sphere's 51 J
+  std::vector<std::string> differ;
+  EXPECT_GT(compare_datasets(f, g, differ), 20u);
+  EXPECT_TRUE(differ.empty()) << differ.size() << " datasets differ, the first " << differ.front();
+}
+
 TEST(FemPlateTool, BadInputIsExitTwo) {
   fs::path dir = work_dir("bad");
   write_file(dir / "model.h5", plate(2), "model");

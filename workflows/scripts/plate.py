@@ -88,8 +88,11 @@ def arrival_rows(a, last):
                                               f"{a['debris_mass'] * 1e3:.3g} g"),
             ("its kinetic energy on arrival / at the end", f"{a['kinetic_before']:.3g} J / {a['kinetic_after']:.3g} J "
                                                            f"(of {a['debris_kinetic']:.3g} J in all the debris)"),
-            ("dissipated in the impacts (masspoint_impact) / plate internal energy",
-             f"{last.get('masspoint_impact', 0.0):.3g} J ({share(last.get('masspoint_impact', 0.0))}) / "
+            ("dissipated in the impacts (masspoint_impact) / of it heating the plate (impact_heat) / "
+             "plate internal energy",
+             f"{last.get('masspoint_impact', 0.0) + last.get('impact_heat', 0.0):.3g} J "
+             f"({share(last.get('masspoint_impact', 0.0) + last.get('impact_heat', 0.0))}) / "
+             f"{last.get('impact_heat', 0.0):.3g} J / "
              f"{last.get('internal_energy', 0.0):.3g} J ({share(last.get('internal_energy', 0.0))})"),
             ("axial momentum given to the plate", f"{transferred:.3g} N s "
                                                   f"({transferred / a['momentum_before']:.2f} of the arriving debris')"

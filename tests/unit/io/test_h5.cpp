@@ -63,6 +63,7 @@ Model small_model() {
 TEST(Hdf5, ModelRoundTripIsExact) {
   auto path = scratch("roundtrip.h5");
   Model written = small_model();
+  written.run.impact_heating = 0.1;  // not exact in binary: the file keeps every bit
   {
     auto f = h5::File::create(path);
     io::write_header(f, {"model", "test", {}}, written.scene_text);
@@ -72,6 +73,7 @@ TEST(Hdf5, ModelRoundTripIsExact) {
   Model read = io::read_model(f);
   EXPECT_EQ(read.scene_name, "tiny");
   EXPECT_EQ(read.run.effects, written.run.effects);
+  EXPECT_EQ(read.run.impact_heating, written.run.impact_heating);
   ASSERT_EQ(read.particles.size(), 3u);
   EXPECT_EQ(read.particles.position[2], written.particles.position[2]);
   EXPECT_EQ(read.particles.mass[1], written.particles.mass[1]);

@@ -189,6 +189,13 @@ TEST(Scene, RunAndEffects) {
   EXPECT_DOUBLE_EQ(s.run.masspoint_damping, 1.0);
   EXPECT_DOUBLE_EQ(io::parse_scene_text(good + "run: {masspoint_damping: 0}\n", "scene.yaml").run.masspoint_damping, 0.0);
   expect_error(good + "run: {masspoint_damping: -0.5}\n", {"run.masspoint_damping", "negative"});
+  // The impact heat's share: none unless set, the shock partition (no value) or a share in [0, 1].
+  EXPECT_EQ(s.run.impact_heating, 0.0);
+  EXPECT_FALSE(
+      io::parse_scene_text(good + "run: {impact_heating: shock_partition}\n", "scene.yaml").run.impact_heating);
+  EXPECT_DOUBLE_EQ(*io::parse_scene_text(good + "run: {impact_heating: 0.25}\n", "scene.yaml").run.impact_heating,
+                   0.25);
+  expect_error(good + "run: {impact_heating: 1.5}\n", {"run.impact_heating", "[0, 1]"});
 }
 
 TEST(Scene, MeshFilesAreResolvedAndChecked) {
