@@ -133,12 +133,11 @@ Model discretize(const io::Scene& scene, const materials::Library& library, Disc
   for (const auto& spec : scene.bodies) {
     auto shape = make_shape(spec.shape);
     const Thickness thin = shape->thinnest();
-    if (thin.value < spec.spacing)
+    // A hollow FEM box's walls are meshed through their thickness on their own (wall_elements).
+    const bool own_wall_mesh = spec.method == Method::fem && spec.shape.type == "hollow_box";
+    if (thin.value < spec.spacing && !own_wall_mesh)
       throw InputError(spec.where + ": body '" + spec.name + "' is thinner than its spacing along " + thin.direction +
                        " (" + mm(thin.value) + " < " + mm(spec.spacing) + ")");
-    if (spec.method == Method::fem && spec.shape.type != "box")
-      throw InputError(spec.shape.where + ": fem body '" + spec.name + "' must be a box (structured hex8 meshes are " +
-                       "made of boxes and plates only); got " + spec.shape.type);
     Body body;
     body.name = spec.name;
     body.method = spec.method;
@@ -212,7 +211,10 @@ Model discretize(const io::Scene& scene, const materials::Library& library, Disc
     if (first.method == Method::fem) {
       const std::size_t b = group.front();
       const Material& mat = model.materials[static_cast<std::size_t>(model.bodies[b].material)];
-      const HexMesh hex = mesh_box(first.shape.min, first.shape.max, first.shape.transform, first.spacing, mat.density);
+      const HexMesh hex = mesh_shape(first.shape, first.spacing, first.wall_elements, mat.density, first.name);
+      const MeshQuality quality = check_quality(hex, first.name);
+      reports[b].min_jacobian_ratio = quality.min_jacobian_ratio;
+      reports[b].max_aspect_ratio = quality.max_aspect_ratio;
       Mesh& mesh = model.mesh;
       const auto node_offset = static_cast<Index>(mesh.node_count());
       const std::size_t nn = mesh.node_count() + hex.node_position.size();
@@ -495,7 +497,12 @@ std::string format_report(const DiscretizeReport& r) {
     analytic_mass += b.analytic_mass;
     mass += b.mass;
   }
-  s << std::defaultfloat << std::setprecision(6);
+  s << std::defaultfloat << std::setprecision(3);
+  for (const auto& b : r.bodies)
+    if (b.method == Method::fem)
+      s << "mesh of '" << b.name << "': smallest corner Jacobian " << b.min_jacobian_ratio
+        << " of the element's mean, largest aspect ratio " << b.max_aspect_ratio << "\n";
+  s << std::setprecision(6);
   s << "total: " << particles << " particles, " << r.bonds << " bonds (" << r.interior_particles
     << " particles fully bonded), " << elements << " elements; mass " << mass << " kg (analytic " << analytic_mass
     << " kg)\n";

@@ -27,6 +27,8 @@ struct BodyReport {
   double analytic_mass = 0;             // kg
   double volume = 0;                    // discretized: sum of particle volumes or element volumes
   double mass = 0;                      // discretized, kg
+  double min_jacobian_ratio = 1;        // fem: smallest corner Jacobian over the element's mean (check_quality)
+  double max_aspect_ratio = 1;          // fem: largest edge over the shortest
 };
 
 struct DiscretizeReport {

@@ -140,7 +140,8 @@ std::vector<std::string> parse_name_list(const Node& n) {
 }
 
 BodySpec parse_body(const Node& n, const std::filesystem::path& base_dir) {
-  n.expect_map({"name", "method", "material", "shape", "spacing", "lattice", "velocity", "joined_with"});
+  n.expect_map(
+      {"name", "method", "material", "shape", "spacing", "lattice", "velocity", "joined_with", "wall_elements"});
   BodySpec b;
   b.where = where_of(n);
   b.name = parse_name(n.at("name"));
@@ -163,6 +164,13 @@ BodySpec parse_body(const Node& n, const std::filesystem::path& base_dir) {
   }
   if (auto v = n.find("velocity")) b.velocity = v->as_vec3(dim::speed);
   if (auto j = n.find("joined_with")) b.joined_with = parse_name_list(*j);
+  if (auto w = n.find("wall_elements")) {
+    if (b.method != Method::fem || b.shape.type != "hollow_box")
+      w->fail("applies to fem bodies of shape hollow_box only");
+    const std::int64_t count = w->as_integer();
+    if (count < 1 || count > 64) w->fail("must be a whole number from 1 to 64");
+    b.wall_elements = static_cast<int>(count);
+  }
   return b;
 }
 

@@ -59,6 +59,7 @@ struct BodySpec {
   std::string lattice = "fcc";           // fcc | sc (dem, masspoints)
   Vec3 velocity = Vec3::Zero();          // m/s
   std::vector<std::string> joined_with;  // bodies this one is bonded to where they touch or overlap
+  int wall_elements = 0;                 // fem hollow_box: elements through each wall (0: from spacing)
 };
 
 struct BoundarySpec {

@@ -5,8 +5,11 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <numeric>
+#include <set>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "geometry/discretize.hpp"
@@ -183,6 +186,153 @@ TEST(HexMesh, DoneWhenPlateHas6400ElementsAndExactMass) {
   EXPECT_NEAR((m.node_position[static_cast<std::size_t>(cell[6])] - x0).norm(), std::sqrt(3.0) * 0.5e-3, 1e-15);
   // Corner nodes carry 1/8 of an element, interior nodes 8/8.
   EXPECT_NEAR(m.node_mass[0], rho * std::pow(0.5e-3, 3) / 8, 1e-20);
+}
+
+// Faces of a hex mesh by their sorted nodes: how many elements share each, and the exterior area.
+struct FaceCount {
+  std::size_t shared_by_more_than_two = 0;
+  double exterior_area = 0;
+};
+FaceCount count_faces(const geometry::HexMesh& m) {
+  static constexpr int face[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                     {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  std::map<std::array<Index, 4>, std::pair<int, double>> faces;
+  for (const auto& cell : m.hex8)
+    for (const auto& f : face) {
+      std::array<Index, 4> key{cell[f[0]], cell[f[1]], cell[f[2]], cell[f[3]]};
+      const auto x = [&](int k) { return m.node_position[static_cast<std::size_t>(key[k])]; };
+      const double area = 0.5 * (x(2) - x(0)).cross(x(3) - x(1)).norm();
+      std::sort(key.begin(), key.end());
+      auto& entry = faces[key];
+      ++entry.first;
+      entry.second = area;
+    }
+  FaceCount c;
+  for (const auto& [key, entry] : faces) {
+    if (entry.first > 2) ++c.shared_by_more_than_two;
+    if (entry.first == 1) c.exterior_area += entry.second;
+  }
+  return c;
+}
+
+std::size_t distinct_nodes(const geometry::HexMesh& m) {
+  std::set<std::array<double, 3>> unique;
+  for (const Vec3& x : m.node_position) unique.insert({x.x() + 0.0, x.y() + 0.0, x.z() + 0.0});
+  return unique.size();
+}
+
+double mass_of(const geometry::HexMesh& m) { return std::accumulate(m.node_mass.begin(), m.node_mass.end(), 0.0); }
+
+// A hollow box 20 x 10 x 8 mm with 1 mm walls, 2 mm in-plane elements and 2 through each wall:
+// 13 x 8 x 7 cells (2 + 9 + 2, 2 + 4 + 2, 2 + 3 + 2) less the 9 x 4 x 3 of the cavity; the
+// walls share their edge and corner nodes (the grid's 14 x 9 x 8 nodes less the 8 x 3 x 2
+// strictly inside the cavity, none twice), and the mass is rho V.
+TEST(HexMesh, HollowBoxWallsShareTheirEdgesAndMassIsExact) {
+  io::ShapeSpec s;
+  s.type = "hollow_box";
+  s.min = Vec3::Zero();
+  s.max = Vec3(20e-3, 10e-3, 8e-3);
+  s.wall = 1e-3;
+  const double rho = 2703;
+  const auto m = geometry::mesh_shape(s, 2e-3, 2, rho, "box");
+  EXPECT_EQ(m.hex8.size(), 13u * 8u * 7u - 9u * 4u * 3u);
+  EXPECT_EQ(m.node_position.size(), 14u * 9u * 8u - 8u * 3u * 2u);
+  EXPECT_EQ(distinct_nodes(m), m.node_position.size());
+  const double volume = 20e-3 * 10e-3 * 8e-3 - 18e-3 * 8e-3 * 6e-3;
+  EXPECT_NEAR(mass_of(m), rho * volume, 1e-12 * rho * volume);
+  const FaceCount faces = count_faces(m);
+  EXPECT_EQ(faces.shared_by_more_than_two, 0u);
+  // Conforming: the exterior is the outer box's surface and the cavity's, nothing else.
+  const double outer = 2 * (20e-3 * 10e-3 + 20e-3 * 8e-3 + 10e-3 * 8e-3),
+               inner = 2 * (18e-3 * 8e-3 + 18e-3 * 6e-3 + 8e-3 * 6e-3);
+  EXPECT_NEAR(faces.exterior_area, outer + inner, 1e-12 * outer);
+  const auto q = geometry::check_quality(m, "box");
+  EXPECT_NEAR(q.min_jacobian_ratio, 1.0, 1e-12);  // rectangular cells
+  EXPECT_NEAR(q.max_aspect_ratio, 4.0, 1e-9);     // 2 mm in plane over 0.5 mm through the wall
+}
+
+// O-grids: the mesh has the shape's volume exactly (it is scaled to it), every corner Jacobian
+// is positive, it conforms (no face shared by more than two elements, no node twice) and its
+// exterior is the shape's surface to the polygon's error: a ring that did not join its core
+// would add faces inside. Surface of the inscribed polygons: within 1 % at these sizes.
+TEST(HexMesh, CylinderAndSphereOGridsHaveTheShapesVolumeAndConform) {
+  const double rho = 2703, r = 5e-3, length = 15e-3;
+  io::ShapeSpec can;
+  can.type = "cylinder";
+  can.start = Vec3(1e-3, 2e-3, 3e-3);
+  can.end = can.start + length * Vec3(1, 1, 1).normalized();
+  can.radius = r;
+  io::ShapeSpec ball;
+  ball.type = "sphere";
+  ball.center = Vec3(-1e-3, 0, 2e-3);
+  ball.radius = r;
+  for (const auto& [shape, volume, surface] :
+       {std::tuple{can, std::numbers::pi * r * r * length, 2 * std::numbers::pi * r * (r + length)},
+        std::tuple{ball, 4.0 / 3.0 * std::numbers::pi * r * r * r, 4 * std::numbers::pi * r * r}}) {
+    const auto m = geometry::mesh_shape(shape, 1e-3, 0, rho, shape.type);
+    EXPECT_NEAR(mass_of(m), rho * volume, 1e-12 * rho * volume) << shape.type;
+    const auto q = geometry::check_quality(m, shape.type);
+    EXPECT_GT(q.min_jacobian_ratio, 0.3) << shape.type;
+    EXPECT_LT(q.max_aspect_ratio, 3.5) << shape.type;  // measured 2.04 and 3.01
+    EXPECT_EQ(distinct_nodes(m), m.node_position.size()) << shape.type;
+    const FaceCount faces = count_faces(m);
+    EXPECT_EQ(faces.shared_by_more_than_two, 0u) << shape.type;
+    EXPECT_NEAR(faces.exterior_area, surface, 0.01 * surface) << shape.type;
+    std::printf("%s: %zu elements, %zu nodes, exterior %.4f of the surface, Jacobian ratio >= %.3f, aspect <= %.2f\n",
+                shape.type.c_str(), m.hex8.size(), m.node_position.size(), faces.exterior_area / surface,
+                q.min_jacobian_ratio, q.max_aspect_ratio);
+  }
+}
+
+TEST(HexMesh, BadElementsAreErrorsNamingTheBody) {
+  // An inverted element (its top face below its bottom one).
+  auto m = geometry::mesh_box(Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3), {}, 1e-3, 2703);
+  for (std::size_t k = 0; k < 4; ++k) std::swap(m.hex8[0][k], m.hex8[0][k + 4]);
+  try {
+    (void)geometry::check_quality(m, "lid");
+    ADD_FAILURE() << "inverted element accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fem body 'lid': element 0 is inverted"), std::string::npos) << e.what();
+  }
+  // A 0.1 mm wall, one element through it, 20 mm in plane: aspect ratio 200.
+  io::ShapeSpec s;
+  s.type = "hollow_box";
+  s.max = Vec3(40e-3, 40e-3, 40e-3);
+  s.wall = 0.1e-3;
+  try {
+    (void)geometry::check_quality(geometry::mesh_shape(s, 20e-3, 1, 2703, "shell"), "shell");
+    ADD_FAILURE() << "aspect ratio 200 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fem body 'shell'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("aspect ratio"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Discretize, FemShapesOtherThanTheFourAreRefused) {
+  const std::string head = "version: 1\nmaterials: {al: {library: Al6061-T6}}\nbodies:\n";
+  const Model m = discretize_text(
+      head +
+      "  - {name: can, method: fem, material: al, shape: {type: cylinder, start: [0, 0, 0], end: [0, 0, 10 mm], "
+      "radius: 3 mm}, spacing: 1 mm}\n");
+  EXPECT_GT(m.mesh.element_count(), 0u);
+  try {
+    (void)discretize_text(
+        head +
+        "  - {name: tip, method: fem, material: al, shape: {type: cone, start: [0, 0, 0], end: [0, 0, 10 mm], "
+        "radius_start: 0, radius_end: 3 mm}, spacing: 1 mm}\n");
+    ADD_FAILURE() << "fem cone accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fem body 'tip' is a cone"), std::string::npos) << e.what();
+  }
+  try {
+    (void)discretize_text(
+        head +
+        "  - {name: a, material: al, shape: {type: hollow_box, min: [0, 0, 0], max: [9 mm, 9 mm, 9 mm], wall: 1 mm}, "
+        "spacing: 0.5 mm, wall_elements: 2}\n");
+    ADD_FAILURE() << "wall_elements on a dem body accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("wall_elements"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CadSolid, InsideTestAndVolumeOfShippedSolids) {
