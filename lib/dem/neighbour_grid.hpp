@@ -3,7 +3,10 @@
 // order so that a neighbour search streams through memory. A compact cloud gets a dense
 // grid (the three cells of a row are one contiguous run); when the bounding box would need
 // more than 8 cells per particle (a debris cloud that has spread far) cells are hashed into
-// a table of about twice the particle count instead, so memory stays O(N) either way.
+// a table of about twice the particle count instead, so memory stays O(N) either way. The
+// hash scatters the rows (y, z) and keeps x: cell (x, y, z) goes to bucket hash(y, z) + x, so
+// a row's three cells are again one run of consecutive buckets and a search reads nine runs,
+// not 27 scattered buckets.
 #pragma once
 
 #include <array>
@@ -39,10 +42,12 @@ class NeighbourGrid {
   }
 
  private:
+  [[nodiscard]] std::uint64_t row_hash(std::int64_t iy, std::int64_t iz) const {
+    auto h = static_cast<std::uint64_t>(iy) * 19349663ULL ^ static_cast<std::uint64_t>(iz) * 83492791ULL;
+    return h ^ (h >> 29);
+  }
   [[nodiscard]] std::uint64_t bucket(std::int64_t ix, std::int64_t iy, std::int64_t iz) const {
-    auto h = static_cast<std::uint64_t>(ix) * 73856093ULL ^ static_cast<std::uint64_t>(iy) * 19349663ULL ^
-             static_cast<std::uint64_t>(iz) * 83492791ULL;
-    return (h ^ (h >> 29)) & mask_;
+    return (row_hash(iy, iz) + static_cast<std::uint64_t>(ix)) & mask_;
   }
   [[nodiscard]] std::int64_t cell_of(double c, int axis) const {
     return static_cast<std::int64_t>(std::floor((c - origin_[axis]) * inverse_cell_));
@@ -76,16 +81,32 @@ template <class F> void NeighbourGrid::for_each_near_position(const Vec3& x, F&&
       }
     return;
   }
+  // The nine rows' runs of three buckets; each bucket is visited once even where runs of
+  // different rows share buckets (hash collisions) or a run wraps around the table's end.
+  std::array<std::uint64_t, 9> first{};
+  std::size_t rows = 0;
+  bool plain = true;  // no run wraps or meets another
+  for (std::int64_t dz = -1; dz <= 1; ++dz)
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      const std::uint64_t b = bucket(c[0] - 1, c[1] + dy, c[2] + dz);
+      plain = plain && b + 2 <= mask_;
+      for (std::size_t k = 0; k < rows && plain; ++k) plain = (b > first[k] ? b - first[k] : first[k] - b) > 2;
+      first[rows++] = b;
+    }
+  if (plain) {
+    for (std::size_t k = 0; k < rows; ++k)
+      visit(static_cast<std::int64_t>(first[k]), static_cast<std::int64_t>(first[k] + 2), f);
+    return;
+  }
   std::array<std::uint64_t, 27> buckets{};
   std::size_t count = 0;
-  for (std::int64_t dz = -1; dz <= 1; ++dz)
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx) {
-        std::uint64_t b = bucket(c[0] + dx, c[1] + dy, c[2] + dz);
-        bool seen = false;
-        for (std::size_t k = 0; k < count; ++k) seen = seen || buckets[k] == b;
-        if (!seen) buckets[count++] = b;
-      }
+  for (std::size_t k = 0; k < rows; ++k)
+    for (std::uint64_t dx = 0; dx < 3; ++dx) {
+      const std::uint64_t b = (first[k] + dx) & mask_;
+      bool seen = false;
+      for (std::size_t m = 0; m < count; ++m) seen = seen || buckets[m] == b;
+      if (!seen) buckets[count++] = b;
+    }
   for (std::size_t k = 0; k < count; ++k)
     visit(static_cast<std::int64_t>(buckets[k]), static_cast<std::int64_t>(buckets[k]), f);
 }

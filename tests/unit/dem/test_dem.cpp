@@ -209,6 +209,57 @@ TEST(Contact, ASceneWithoutContactBuildsNoNeighbourGrid) {
   EXPECT_EQ(NeighbourGrid::constructed(), before + 1);
 }
 
+// The grid visits every point of the 27 cells around a position exactly once and no other:
+// dense (a compact block), hashed (clusters spread over metres) and hashed into a table so
+// small that rows collide and runs wrap around its end (the fallback path).
+TEST(NeighbourGrid, VisitsEachPointOfThe27CellsOnce) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  const double cell = 1e-3;
+  auto check = [&](const std::vector<Vec3>& points, bool dense) {
+    NeighbourGrid grid;
+    grid.build(points, cell);
+    EXPECT_EQ(grid.dense(), dense);
+    Vec3 lo = points.front();
+    for (const Vec3& x : points) lo = lo.cwiseMin(x);
+    auto cell_of = [&](const Vec3& x) {
+      return std::array<std::int64_t, 3>{static_cast<std::int64_t>(std::floor((x[0] - lo[0]) / cell)),
+                                         static_cast<std::int64_t>(std::floor((x[1] - lo[1]) / cell)),
+                                         static_cast<std::int64_t>(std::floor((x[2] - lo[2]) / cell))};
+    };
+    std::size_t wrong = 0, visits = 0;
+    for (std::size_t q = 0; q < points.size(); q += 7) {
+      const auto c = cell_of(points[q]);
+      std::vector<int> seen(points.size(), 0);
+      grid.for_each_near(points[q], [&](std::int32_t j) { ++seen[static_cast<std::size_t>(j)]; });
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        const auto cj = cell_of(points[j]);
+        bool near = true;
+        for (int a = 0; a < 3; ++a)
+          near = near && std::abs(cj[static_cast<std::size_t>(a)] - c[static_cast<std::size_t>(a)]) <= 1;
+        // A hashed grid may also visit points of colliding cells (each once), never miss one.
+        if ((near && seen[j] != 1) || seen[j] > 1 || (dense && !near && seen[j] != 0)) ++wrong;
+        visits += static_cast<std::size_t>(seen[j]);
+      }
+    }
+    EXPECT_EQ(wrong, 0u);
+    EXPECT_GT(visits, points.size() / 7);
+  };
+  std::vector<Vec3> block;
+  for (int k = 0; k < 2000; ++k) block.emplace_back(5e-3 * u(rng), 5e-3 * u(rng), 5e-3 * u(rng));
+  check(block, true);
+  std::vector<Vec3> clusters;
+  for (int k = 0; k < 2000; ++k) {
+    const double x0 = (k % 10) * 0.7;  // ten clusters 0.7 m apart along x
+    clusters.emplace_back(x0 + 4e-3 * u(rng), 4e-3 * u(rng) + 0.3 * (k % 3), 4e-3 * u(rng));
+  }
+  check(clusters, false);
+  std::vector<Vec3> few;  // 40 points: a table of 64 buckets
+  for (int k = 0; k < 40; ++k)
+    few.emplace_back((k % 5) * 0.9 + 3e-3 * u(rng), (k % 4) * 0.5 + 3e-3 * u(rng), 3e-3 * u(rng));
+  check(few, false);
+}
+
 TEST(Contact, ForcesDoNotDependOnWhenTheListWasRebuilt) {
   // Two bodies pressed together; the same final state evaluated by an effect whose list was
   // built at the start and by one built fresh must give the same bits.
