@@ -67,6 +67,40 @@ std::vector<std::uint8_t> nodes_of_body(const Mesh& mesh, std::int32_t only) {
   return mark;
 }
 
+// Joined FEM bodies must meet face to face: an exterior face of one body that lies on another
+// body of the group (its centre inside that body's solid, boundary included) and is not shared
+// by one of its elements is a mismatch of the two meshes there.
+void check_joined_meshes(const Mesh& mesh, std::size_t first_element, const std::vector<std::size_t>& group,
+                         const io::Scene& scene, const std::vector<std::unique_ptr<Shape>>& shapes) {
+  static constexpr int face[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                     {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  std::map<std::array<Index, 4>, int> count;
+  auto key = [&](std::size_t e, int f) {
+    std::array<Index, 4> k{};
+    for (int c = 0; c < 4; ++c) k[static_cast<std::size_t>(c)] = mesh.hex8[e][static_cast<std::size_t>(face[f][c])];
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  for (std::size_t e = first_element; e < mesh.element_count(); ++e)
+    for (int f = 0; f < 6; ++f) ++count[key(e, f)];
+  for (std::size_t e = first_element; e < mesh.element_count(); ++e)
+    for (int f = 0; f < 6; ++f) {
+      if (count[key(e, f)] != 1) continue;
+      Vec3 centre = Vec3::Zero();
+      for (int c = 0; c < 4; ++c)
+        centre +=
+            mesh.node_position[static_cast<std::size_t>(mesh.hex8[e][static_cast<std::size_t>(face[f][c])])] / 4.0;
+      const auto body = static_cast<std::size_t>(mesh.element_body[e]);
+      for (std::size_t other : group)
+        if (other != body && shapes[other]->contains(centre))
+          throw InputError(scene.bodies[body].where + ": fem body '" + scene.bodies[body].name + "' is joined with '" +
+                           scene.bodies[other].name + "', but their meshes do not meet node to node at (" +
+                           mm(centre.x()) + ", " + mm(centre.y()) + ", " + mm(centre.z()) +
+                           "); give them grid lines that match on the faces they share (the same element size "
+                           "and edges that are multiples of it)");
+    }
+}
+
 }  // namespace
 
 Model remesh_fem(const Model& model, double element_size) {
@@ -193,8 +227,16 @@ Model discretize(const io::Scene& scene, const materials::Library& library, Disc
     const io::BodySpec& first = scene.bodies[group.front()];
     for (std::size_t b : group) {
       const io::BodySpec& spec = scene.bodies[b];
-      if (group.size() > 1 && spec.method != Method::dem)
-        throw InputError(spec.where + ": body '" + spec.name + "': only dem bodies can be joined");
+      if (group.size() == 1) continue;
+      if (spec.method != first.method || spec.method == Method::masspoints)
+        throw InputError(spec.where + ": body '" + spec.name + "' is joined with '" + first.name +
+                         "': joined bodies are all dem or all fem");
+      if (spec.method == Method::fem) {
+        if (spec.velocity != first.velocity)
+          throw InputError(spec.where + ": fem body '" + spec.name + "' is joined with '" + first.name +
+                           "' and shares its nodes: it must have the same velocity");
+        continue;  // fem bodies are meshed each on its own and share the nodes where they touch
+      }
       if (spec.lattice != first.lattice || spec.spacing != first.spacing)
         throw InputError(spec.where + ": body '" + spec.name + "' is joined with '" + first.name +
                          "' and must share its lattice and spacing (" + first.lattice + ", " + mm(first.spacing) + ")");
@@ -209,56 +251,61 @@ Model discretize(const io::Scene& scene, const materials::Library& library, Disc
     }
 
     if (first.method == Method::fem) {
-      const std::size_t b = group.front();
-      const Material& mat = model.materials[static_cast<std::size_t>(model.bodies[b].material)];
-      const HexMesh hex = mesh_shape(first.shape, first.spacing, first.wall_elements, mat.density, first.name);
-      const MeshQuality quality = check_quality(hex, first.name);
-      reports[b].min_jacobian_ratio = quality.min_jacobian_ratio;
-      reports[b].max_aspect_ratio = quality.max_aspect_ratio;
+      // Each body meshed on its own; a node of a later body of the group at the position of
+      // one of an earlier body's (within a millionth of the smallest element size) is that node.
       Mesh& mesh = model.mesh;
-      const auto node_offset = static_cast<Index>(mesh.node_count());
-      const std::size_t nn = mesh.node_count() + hex.node_position.size();
-      const std::size_t ne = mesh.element_count() + hex.hex8.size();
-      for (auto* v : {&mesh.node_position, &mesh.node_velocity, &mesh.node_force}) v->reserve(nn);
-      mesh.node_id.reserve(nn);
-      mesh.node_mass.reserve(nn);
-      mesh.hex8.reserve(ne);
-      mesh.element_material.reserve(ne);
-      mesh.element_body.reserve(ne);
-      mesh.eroded.reserve(ne);
-      mesh.plastic_strain.reserve(ne);
-      mesh.damage.reserve(ne);
-      mesh.stress.reserve(ne);
-      mesh.internal_energy.reserve(ne);
-      occ.points.reserve(hex.hex8.size());
-      for (std::size_t n = 0; n < hex.node_position.size(); ++n) {
-        mesh.node_id.push_back(static_cast<Index>(mesh.node_id.size()));
-        mesh.node_position.push_back(hex.node_position[n]);
-        mesh.node_velocity.push_back(first.velocity);
-        mesh.node_force.push_back(Vec3::Zero());
-        mesh.node_mass.push_back(hex.node_mass[n]);
-      }
-      for (std::size_t e = 0; e < hex.hex8.size(); ++e) {
-        auto cell = hex.hex8[e];
-        Vec3 centre = Vec3::Zero();
-        for (auto& n : cell) {
-          n += node_offset;
-          centre += mesh.node_position[static_cast<std::size_t>(n)] / 8.0;
+      double smallest = first.spacing;
+      for (std::size_t b : group) smallest = std::min(smallest, scene.bodies[b].spacing);
+      const double tolerance = 1e-6 * smallest;
+      std::map<std::array<std::int64_t, 3>, Index> shared;  // quantized position -> node, this group
+      auto key_of = [&](const Vec3& x) {
+        return std::array<std::int64_t, 3>{std::llround(x.x() / tolerance), std::llround(x.y() / tolerance),
+                                           std::llround(x.z() / tolerance)};
+      };
+      const std::size_t group_first_element = mesh.element_count();
+      for (std::size_t b : group) {
+        const io::BodySpec& spec = scene.bodies[b];
+        const Material& mat = model.materials[static_cast<std::size_t>(model.bodies[b].material)];
+        const HexMesh hex = mesh_shape(spec.shape, spec.spacing, spec.wall_elements, mat.density, spec.name);
+        const MeshQuality quality = check_quality(hex, spec.name);
+        reports[b].min_jacobian_ratio = quality.min_jacobian_ratio;
+        reports[b].max_aspect_ratio = quality.max_aspect_ratio;
+        std::vector<Index> node_of(hex.node_position.size());
+        for (std::size_t n = 0; n < hex.node_position.size(); ++n) {
+          auto [it, fresh] = shared.try_emplace(key_of(hex.node_position[n]), static_cast<Index>(mesh.node_count()));
+          node_of[n] = it->second;
+          if (fresh) {
+            mesh.node_id.push_back(static_cast<Index>(mesh.node_id.size()));
+            mesh.node_position.push_back(hex.node_position[n]);
+            mesh.node_velocity.push_back(spec.velocity);
+            mesh.node_force.push_back(Vec3::Zero());
+            mesh.node_mass.push_back(0.0);
+          }
+          mesh.node_mass[static_cast<std::size_t>(node_of[n])] += hex.node_mass[n];
         }
-        occ.points.push_back(centre);
-        mesh.hex8.push_back(cell);
-        mesh.element_material.push_back(model.bodies[b].material);
-        mesh.element_body.push_back(static_cast<std::int32_t>(b));
-        mesh.eroded.push_back(0);
-        mesh.plastic_strain.push_back(0.0);
-        mesh.damage.push_back(0.0);
-        mesh.stress.push_back({0, 0, 0, 0, 0, 0});
-        mesh.internal_energy.push_back(0.0);
+        for (std::size_t e = 0; e < hex.hex8.size(); ++e) {
+          std::array<Index, 8> cell{};
+          Vec3 centre = Vec3::Zero();
+          for (std::size_t k = 0; k < 8; ++k) {
+            cell[k] = node_of[static_cast<std::size_t>(hex.hex8[e][k])];
+            centre += mesh.node_position[static_cast<std::size_t>(cell[k])] / 8.0;
+          }
+          occ.points.push_back(centre);
+          mesh.hex8.push_back(cell);
+          mesh.element_material.push_back(model.bodies[b].material);
+          mesh.element_body.push_back(static_cast<std::int32_t>(b));
+          mesh.eroded.push_back(0);
+          mesh.plastic_strain.push_back(0.0);
+          mesh.damage.push_back(0.0);
+          mesh.stress.push_back({0, 0, 0, 0, 0, 0});
+          mesh.internal_energy.push_back(0.0);
+        }
+        reports[b].elements = hex.hex8.size();
+        reports[b].nodes = hex.node_position.size();
+        reports[b].volume = std::accumulate(hex.element_volume.begin(), hex.element_volume.end(), 0.0);
+        reports[b].mass = std::accumulate(hex.node_mass.begin(), hex.node_mass.end(), 0.0);
       }
-      reports[b].elements = hex.hex8.size();
-      reports[b].nodes = hex.node_position.size();
-      reports[b].volume = std::accumulate(hex.element_volume.begin(), hex.element_volume.end(), 0.0);
-      reports[b].mass = std::accumulate(hex.node_mass.begin(), hex.node_mass.end(), 0.0);
+      if (group.size() > 1) check_joined_meshes(mesh, group_first_element, group, scene, shapes);
     } else {
       const auto lattice = materials::parse_lattice(first.lattice);
       std::vector<const Shape*> solids;

@@ -335,6 +335,50 @@ TEST(Discretize, FemShapesOtherThanTheFourAreRefused) {
   }
 }
 
+// Joined FEM bodies share the nodes where they touch: two 10 x 4 x 2 mm boxes end to end at
+// 1 mm share the 5 x 3 nodes of their common face; a board as wide as a hollow box's cavity,
+// lying on its floor, shares its 9 x 9 bottom nodes and the 32 of its top edge that lie on the
+// side walls; masses add up to rho V; meshes that do not meet node to node are an error naming
+// both bodies.
+TEST(Discretize, JoinedFemBodiesShareTheirNodes) {
+  const std::string head = "version: 1\nmaterials: {al: {library: Al6061-T6}}\nbodies:\n";
+  const Model bar = discretize_text(
+      head +
+      "  - {name: a, method: fem, material: al, shape: {type: box, min: [0, 0, 0], max: [10 mm, 4 mm, 2 mm]}, "
+      "spacing: 1 mm, joined_with: b}\n"
+      "  - {name: b, method: fem, material: al, shape: {type: box, min: [10 mm, 0, 0], max: [20 mm, 4 mm, 2 mm]}, "
+      "spacing: 1 mm}\n");
+  EXPECT_EQ(bar.mesh.node_count(), 2u * 11u * 5u * 3u - 5u * 3u);
+  EXPECT_EQ(bar.mesh.element_count(), 2u * 10u * 4u * 2u);
+  const double rho = bar.materials[0].density;
+  double mass = std::accumulate(bar.mesh.node_mass.begin(), bar.mesh.node_mass.end(), 0.0);
+  EXPECT_NEAR(mass, rho * 20e-3 * 4e-3 * 2e-3, 1e-12 * mass);
+  const Model boxed = discretize_text(head +
+                                      "  - {name: shell, method: fem, material: al, shape: {type: hollow_box, min: [0, "
+                                      "0, 0], max: [20 mm, 20 mm, 20 mm], "
+                                      "wall: 2 mm}, spacing: 2 mm, joined_with: board}\n"
+                                      "  - {name: board, method: fem, material: al, shape: {type: box, min: [2 mm, 2 "
+                                      "mm, 2 mm], max: [18 mm, 18 mm, 4 mm]}, "
+                                      "spacing: 2 mm}\n");
+  const std::size_t shell_nodes = 11u * 11u * 11u - 7u * 7u * 7u, board_nodes = 9u * 9u * 2u;
+  EXPECT_EQ(boxed.mesh.node_count(), shell_nodes + board_nodes - 9u * 9u - 4u * 8u);
+  mass = std::accumulate(boxed.mesh.node_mass.begin(), boxed.mesh.node_mass.end(), 0.0);
+  const double volume = 20e-3 * 20e-3 * 20e-3 - 16e-3 * 16e-3 * 16e-3 + 16e-3 * 16e-3 * 2e-3;
+  EXPECT_NEAR(mass, rho * volume, 1e-12 * mass);
+  try {
+    (void)discretize_text(
+        head +
+        "  - {name: a, method: fem, material: al, shape: {type: box, min: [0, 0, 0], max: [10 mm, 4 mm, 2 mm]}, "
+        "spacing: 1 mm, joined_with: b}\n"
+        "  - {name: b, method: fem, material: al, shape: {type: box, min: [10 mm, 0, 0], max: [20 mm, 4 mm, 2 mm]}, "
+        "spacing: 0.7 mm}\n");
+    ADD_FAILURE() << "mismatched meshes accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is joined with"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("do not meet node to node"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CadSolid, InsideTestAndVolumeOfShippedSolids) {
   io::ShapeSpec cube;
   cube.type = "mesh";
