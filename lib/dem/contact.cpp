@@ -312,7 +312,10 @@ double ContactEffect::stable_dt_given(const Model& model, double others) const {
   const double spring = omega_squared_max_ > 0 ? 2.0 / std::sqrt(omega_squared_max_)
                                                : std::numeric_limits<double>::infinity();
   const double needed = std::min(spring, others);
-  return std::min(spring, approach_.stable_dt(model.particles, ledger_scope().particles, radius_min_, radius_max_, needed));
+  const double kinematic =
+      approach_.stable_dt(model.particles, ledger_scope().particles, radius_min_, radius_max_, needed);
+  kinematic_bound_ = kinematic < spring;
+  return std::min(spring, kinematic);
 }
 
 void ContactEffect::report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const {

@@ -37,6 +37,11 @@ class ContactEffect final : public Effect {
   // stepped over.
   [[nodiscard]] double stable_dt(const Model& model) const override;
   [[nodiscard]] double stable_dt_given(const Model& model, double others) const override;
+  // 0: the contacts' stiffness set the bound, 1: the kinematic bound.
+  [[nodiscard]] int bound_part() const override { return kinematic_bound_ ? 1 : 0; }
+  [[nodiscard]] std::string bound_label(int part) const override {
+    return part == 1 ? "contact (kinematic)" : "contact (stiffness)";
+  }
   void report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const override;
 
   [[nodiscard]] std::int64_t rebuilds() const { return rebuilds_; }
@@ -93,6 +98,7 @@ class ContactEffect final : public Effect {
   std::int64_t partial_rebuilds_ = 0;
   double omega_squared_max_ = 0;
   mutable ApproachBound approach_;  // scratch of stable_dt
+  mutable bool kinematic_bound_ = false;  // the last stable_dt_given was the kinematic bound
 };
 
 }  // namespace shard::dem

@@ -711,13 +711,19 @@ void Decomposition::migrate() {
 // since the partition (maximum), which decides the migration before the coming step.
 double Decomposition::stable_dt() const {
   if (held_stable_dt_ > 0) {  // the step after a whole-model change, as Simulation::stable_dt
+    bound_code_ = -1;
     migrate_next_ = false;
     migration_known_at_ = local_->step;
     return held_stable_dt_;
   }
-  auto reduced = mpi_.min(std::vector<double>{sim_->stable_dt(), -largest_displacement_squared()});
+  const double mine = sim_->stable_dt();
+  auto reduced = mpi_.min(std::vector<double>{mine, -largest_displacement_squared()});
   migrate_next_ = -reduced[1] > 0.25 * margin_ * margin_;
   migration_known_at_ = local_->step;
+  // What set the step: the lowest code among the ranks whose own bound is the step.
+  const double code = mine == reduced[0] && sim_->bound_code() >= 0 ? sim_->bound_code() : 1e9;
+  const double lowest = mpi_.min(std::vector<double>{code})[0];
+  bound_code_ = lowest < 1e9 ? static_cast<int>(lowest) : -1;
   return reduced[0];
 }
 

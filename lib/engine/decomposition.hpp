@@ -66,6 +66,8 @@ class Decomposition {
 
   // Global minimum over ranks of the local stable time steps (s).
   [[nodiscard]] double stable_dt() const;
+  // What set the last stable_dt(), as Simulation::bound_code (the same on every rank).
+  [[nodiscard]] int bound_code() const { return bound_code_; }
   // Stable step times dt_safety, or the model's fixed dt; as Simulation::choose_dt.
   [[nodiscard]] double choose_dt() const;
   // Forces of the current state (the first call before stepping).
@@ -197,6 +199,7 @@ class Decomposition {
   std::vector<std::vector<std::size_t>> send_nodes_, receive_nodes_;
   std::vector<std::vector<double>> send_buffer_, receive_buffer_;  // halo states per rank
   mutable bool migrate_next_ = false;          // decided by stable_dt() at step migration_known_at_
+  mutable int bound_code_ = -1;                // of the last stable_dt()
   mutable std::int64_t migration_known_at_ = -1;
   std::vector<Vec3> partition_position_;      // owned positions at the last partition
   std::unique_ptr<Model> local_;

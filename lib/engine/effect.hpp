@@ -69,6 +69,10 @@ class Effect {
   // come back as any value at or above it, so that an effect can skip work that cannot lower
   // the step (contact's kinematic bound over its cells). Simulation::stable_dt calls this one.
   [[nodiscard]] virtual double stable_dt_given(const Model& model, double /*others*/) const { return stable_dt(model); }
+  // Which of this effect's bounds the last stable_dt_given returned (0 for an effect with
+  // one), and its name in the run's report of what set the step (docs/running.md).
+  [[nodiscard]] virtual int bound_part() const { return 0; }
+  [[nodiscard]] virtual std::string bound_label(int /*part*/) const { return std::string(name()); }
 
   // Called after each complete step at time model.time: irreversible changes (failure,
   // erosion, conversion). Returns true if it changed the topology (then the stable time step

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -105,9 +106,16 @@ void Runner::restore(const h5::File& file) {
   next_probe_ = file.has_attr(s, "next_probe") ? file.attr_double(s, "next_probe") : next_output_;
   next_checkpoint_ = file.attr_double(s, "next_checkpoint");
   if (file.has_attr(s, "stable_dt")) resumed_stable_dt_ = file.attr_double(s, "stable_dt");
+  resumed_bound_ = file.has_attr(s, "stable_dt_bound") ? file.attr_string(s, "stable_dt_bound") : "held";
   wall_before_ = file.attr_double(s, "wall_seconds");
   if (file.has_attr(s, "peak_resident_bytes")) peak_before_ = file.attr_double(s, "peak_resident_bytes");
   steps_before_ = file.attr_int(s, "steps");
+  if (file.has_attr(s, "dt_bound_labels")) {
+    const auto labels = file.attr_strings(s, "dt_bound_labels");
+    const auto steps = file.attr_doubles(s, "dt_bound_steps"), time = file.attr_doubles(s, "dt_bound_time");
+    for (std::size_t k = 0; k < labels.size() && k < steps.size() && k < time.size(); ++k)
+      bounds_[labels[k]] = {static_cast<std::int64_t>(steps[k]), time[k]};
+  }
   std::vector<EnergyTerm> terms;
   std::vector<Counter> counters;
   auto term_names = file.attr_strings(s, "term_names");
@@ -301,6 +309,7 @@ void Runner::write_file(const std::filesystem::path& path, const Ledger& l) cons
     f.set_attr("/run", "dt", dt_last_);
     f.set_attr("/run", "dt_min", dt_min_);
     f.set_attr("/run", "dt_max", dt_max_);
+    write_bounds(f, "/run");
     f.set_attr("/run", "wall_seconds", wall);
     f.set_attr("/run", "ranks", std::int64_t{mpi_ ? mpi_->size() : 1});
     f.set_attr("/run", "effects", names);
@@ -330,6 +339,7 @@ void Runner::write_file(const std::filesystem::path& path, const Ledger& l) cons
     f.set_attr(s, "term_values", term_values);
     f.set_attr(s, "counter_names", counter_names);
     f.set_attr(s, "counter_values", counter_values);
+    write_bounds(f, s);
     f.set_attr(s, "initial_total", initial_total_);
     f.set_attr(s, "energy_scale", energy_scale_);
     f.set_attr(s, "boundary_work", sim_.boundary_work());
@@ -337,6 +347,7 @@ void Runner::write_file(const std::filesystem::path& path, const Ledger& l) cons
     f.set_attr(s, "next_probe", next_probe_);
     f.set_attr(s, "next_checkpoint", next_checkpoint_);
     if (next_stable_dt_ > 0) f.set_attr(s, "stable_dt", next_stable_dt_);
+    if (next_stable_dt_ > 0) f.set_attr(s, "stable_dt_bound", next_stable_bound_);
     f.set_attr(s, "wall_seconds", wall);
     f.set_attr(s, "peak_resident_bytes", peak);
     f.set_attr(s, "steps", model.step);
@@ -358,18 +369,36 @@ void Runner::write_file(const std::filesystem::path& path, const Ledger& l) cons
   out.commit();
 }
 
+void Runner::write_bounds(h5::File& f, const std::string& group) const {
+  std::vector<std::string> labels;
+  std::vector<double> steps, time;
+  for (const auto& [label, b] : bounds_) {
+    labels.push_back(label);
+    steps.push_back(static_cast<double>(b.first));
+    time.push_back(b.second);
+  }
+  f.set_attr(group, "dt_bound_labels", labels);
+  f.set_attr(group, "dt_bound_steps", steps);
+  f.set_attr(group, "dt_bound_time", time);
+}
+
 double Runner::next_dt() {
   const Model& model = sim_.model();
   double stable = parallel_ ? parallel_->stable_dt() : sim_.stable_dt();
+  next_bound_ = sim_.bound_label(parallel_ ? parallel_->bound_code() : sim_.bound_code());
   // The first step after a restart takes the bound the interrupted run had found for it
   // (an effect may have changed the state after its last force evaluation, e.g. converted
   // elements into bonded particles, whose bond bound the next evaluation only sees).
   if (resumed_stable_dt_ > 0) {
     stable = resumed_stable_dt_;
     resumed_stable_dt_ = 0;
+    next_bound_ = resumed_bound_;
   }
   if (model.run.dt) {
-    if (*model.run.dt <= stable) return *model.run.dt;
+    if (*model.run.dt <= stable) {
+      next_bound_ = "run.dt";
+      return *model.run.dt;
+    }
     if (!warned_dt_) {
       std::ostringstream msg;
       msg << "step " << model.step << ", t = " << model.time << " s: the stable time step fell to " << stable
@@ -573,6 +602,9 @@ RunSummary Runner::run() {
     // The last step lands on t_end; a remainder below a thousandth of dt is absorbed.
     if (model.time + dt * 1.001 >= t_end) dt = t_end - model.time;
     dt_last_ = dt;
+    auto& bound = bounds_[next_bound_];
+    ++bound.first;
+    bound.second += dt;
     if (parallel_) {
       // An effect that fails inside the step (an inverted element without erosion) fails on
       // the ranks that hold the element only: the others would wait in the next collective.
@@ -603,6 +635,7 @@ RunSummary Runner::run() {
       Ledger l = ledger();
       sync();
       next_stable_dt_ = parallel_ ? parallel_->stable_dt() : sim_.stable_dt();
+      next_stable_bound_ = sim_.bound_label(parallel_ ? parallel_->bound_code() : sim_.bound_code());
       write_file(options_.checkpoint, l);
     }
     std::ostringstream detail;
@@ -617,6 +650,7 @@ RunSummary Runner::run() {
   Ledger final_ledger = ledger();
   sync();
   next_stable_dt_ = parallel_ ? parallel_->stable_dt() : sim_.stable_dt();
+  next_stable_bound_ = sim_.bound_label(parallel_ ? parallel_->bound_code() : sim_.bound_code());
   write_file(options_.output, final_ledger);
 
   RunSummary summary;
@@ -636,6 +670,21 @@ RunSummary Runner::run() {
       << log::format_quantity(summary.dt_max, "s") << ", " << static_cast<long long>(summary.mass_point_steps_per_second)
       << " mass-point steps/s)";
   log::info(msg.str());
+  if (!bounds_.empty()) {
+    std::int64_t all = 0;
+    double covered = 0;
+    for (const auto& [label, b] : bounds_) all += b.first, covered += b.second;
+    std::ostringstream set;
+    set << "  time step set by:";
+    const char* sep = " ";
+    for (const auto& [label, b] : bounds_) {
+      set << sep << label << ' ' << std::fixed << std::setprecision(1)
+          << 100.0 * static_cast<double>(b.first) / static_cast<double>(all) << " % of the steps ("
+          << 100.0 * b.second / covered << " % of the time)";
+      sep = ", ";
+    }
+    log::info(set.str());
+  }
   for (const auto& t : parallel_ ? parallel_->timings() : sim_.timings())
     log::info("  " + t.name + ": " + log::format_duration(t.seconds));
   log::info("  ledger and checks: " + log::format_duration(ledger_seconds_));

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -144,7 +145,14 @@ class Runner {
   bool warned_dt_ = false;
   double next_stable_dt_ = 0;     // s, the stable step after the state a file holds (/run/state@stable_dt)
   double resumed_stable_dt_ = 0;  // s, that of the restart file, for the first step
+  std::string next_stable_bound_, resumed_bound_;  // what set those (/run/state@stable_dt_bound)
   double dt_min_ = 0, dt_max_ = 0, dt_last_ = 0;
+  // What set each step (Simulation::bound_label, "run.dt", "held" after a restart or a
+  // whole-model change): steps and model time, over the whole run (restarts continue them).
+  std::string next_bound_;
+  std::map<std::string, std::pair<std::int64_t, double>> bounds_;
+  // /run or /run/state attributes dt_bound_labels, dt_bound_steps, dt_bound_time.
+  void write_bounds(h5::File& f, const std::string& group) const;
   std::vector<Vec3> good_position_, good_velocity_, good_node_position_, good_node_velocity_;
   std::vector<std::uint8_t> good_broken_;
   Decomposition::Snapshot good_snapshot_;  // MPI: each rank's part of the last good state

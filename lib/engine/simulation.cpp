@@ -31,10 +31,20 @@ Simulation::Simulation(Model& model, std::vector<std::unique_ptr<Effect>> effect
 }
 
 double Simulation::stable_dt() const {
+  bound_code_ = -1;
   if (held_stable_dt_ > 0) return held_stable_dt_;
   double dt = std::numeric_limits<double>::infinity();
-  for (const auto& e : effects_) dt = std::min(dt, e->stable_dt_given(model_, dt));
+  for (std::size_t k = 0; k < effects_.size(); ++k)
+    if (const double d = effects_[k]->stable_dt_given(model_, dt); d < dt) {
+      dt = d;
+      bound_code_ = static_cast<int>(k) * parts_per_effect + effects_[k]->bound_part();
+    }
   return dt;
+}
+
+std::string Simulation::bound_label(int code) const {
+  if (code < 0 || static_cast<std::size_t>(code / parts_per_effect) >= effects_.size()) return "held";
+  return effects_[static_cast<std::size_t>(code / parts_per_effect)]->bound_label(code % parts_per_effect);
 }
 
 std::string Simulation::bounding_effect() const {

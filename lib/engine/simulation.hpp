@@ -47,6 +47,11 @@ class Simulation {
   [[nodiscard]] double stable_dt() const;
   // Name of the effect whose bound is stable_dt() ("none" without a bound).
   [[nodiscard]] std::string bounding_effect() const;
+  // What set the last stable_dt(): effect index * parts_per_effect + the effect's bound part;
+  // -1 for none or for the step held across a whole-model change. bound_label names a code.
+  static constexpr int parts_per_effect = 4;
+  [[nodiscard]] int bound_code() const { return bound_code_; }
+  [[nodiscard]] std::string bound_label(int code) const;
   // choose_time_step of this model's run settings and stable_dt.
   [[nodiscard]] double choose_dt() const { return choose_time_step(model_.run, stable_dt()); }
 
@@ -107,6 +112,7 @@ class Simulation {
   std::vector<Vec3> saved_position_;  // kick_drift: prescribed particles and nodes before the drift
   bool defer_whole_model_ = false;
   double held_stable_dt_ = 0;          // > 0: the stable step found before this step's whole-model change
+  mutable int bound_code_ = -1;        // of the last stable_dt()
 };
 
 }  // namespace shard

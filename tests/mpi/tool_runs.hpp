@@ -71,6 +71,9 @@ inline void expect_same_history(const h5::File& a, const h5::File& b) {
     EXPECT_EQ(a.attr_int("/", "step"), b.attr_int("/", "step"));
   }
   EXPECT_TRUE(same_bits(a.read<Vec3>("/history/momentum"), b.read<Vec3>("/history/momentum")));
+  // What set each step, counted over the run (restarts continue the counts).
+  EXPECT_EQ(a.attr_strings("/run", "dt_bound_labels"), b.attr_strings("/run", "dt_bound_labels"));
+  EXPECT_EQ(a.attr_doubles("/run", "dt_bound_steps"), b.attr_doubles("/run", "dt_bound_steps"));
   for (const auto& c : a.attr_strings("/history", "columns"))
     EXPECT_TRUE(same_bits(a.read<double>("/history/" + c), b.read<double>("/history/" + c))) << "/history/" << c;
   for (const auto& t : a.children("/tracers")) {

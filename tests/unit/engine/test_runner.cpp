@@ -161,6 +161,42 @@ TEST(Runner, RestartFromACheckpointIsBitIdentical) {
   auto b = History::read(io::open_shard_file(scratch("resumed.h5")));
   EXPECT_EQ(a.columns, b.columns);
   for (std::size_t c = 0; c < a.columns.size(); ++c) EXPECT_TRUE(same_bits(a.values[c], b.values[c])) << a.columns[c];
+  // What set the step continues across the restart: the same counts as the uninterrupted run.
+  auto fa = io::open_shard_file(scratch("straight.h5")), fb = io::open_shard_file(scratch("resumed.h5"));
+  EXPECT_EQ(fa.attr_strings("/run", "dt_bound_labels"), fb.attr_strings("/run", "dt_bound_labels"));
+  EXPECT_EQ(fa.attr_doubles("/run", "dt_bound_steps"), fb.attr_doubles("/run", "dt_bound_steps"));
+}
+
+// What set the step, per step: the two cubes at 200 m/s are held by their bonds (2/omega of
+// a 0.1 mm aluminium lattice, 6.6 ns, against 0.5 R / w = 125 ns for the approach); at
+// 20 km/s the approach of the two cubes, 1.25 ns, sets it until they meet. The counts cover
+// every step and the times the whole run.
+TEST(Runner, ReportsWhatSetTheTimeStep) {
+  for (const double speed : {200.0, 20000.0}) {
+    Model m = two_cubes();
+    for (std::size_t i = 0; i < m.particles.size(); ++i)
+      if (m.particles.velocity[i].squaredNorm() > 0) m.particles.velocity[i] = Vec3(0, 0, -speed);
+    Simulation sim(m, create_effects(m, select_effects(m)));
+    auto out = scratch("bounds.h5");
+    const double t_end = speed > 1000 ? 2e-9 : 0.2e-6;
+    auto summary = Runner(sim, options_for(out, t_end)).run();
+    auto f = io::open_shard_file(out);
+    const auto labels = f.attr_strings("/run", "dt_bound_labels");
+    const auto steps = f.attr_doubles("/run", "dt_bound_steps"), time = f.attr_doubles("/run", "dt_bound_time");
+    double all = 0, covered = 0, kinematic = 0;
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      all += steps[k];
+      covered += time[k];
+      if (labels[k] == "contact (kinematic)") kinematic = steps[k];
+    }
+    EXPECT_EQ(all, static_cast<double>(summary.steps));
+    EXPECT_NEAR(covered, t_end, 1e-12 * t_end);
+    if (speed < 1000) {
+      EXPECT_EQ(labels, std::vector<std::string>{"bonds"});
+    } else {
+      EXPECT_EQ(kinematic, all) << "steps " << all;
+    }
+  }
 }
 
 TEST(Runner, StopsAnUnstableRunWithExit3AndKeepsTheLastGoodState) {
