@@ -58,6 +58,17 @@ Model discretize_text(const std::string& text) {
   return geometry::discretize(io::parse_scene_text(text, "scene.yaml", SHARD_SOURCE_DIR), library());
 }
 
+// `run` throws an InputError whose message holds every one of `parts`.
+template <class F>
+void expect_input_error(F&& run, std::initializer_list<const char*> parts) {
+  try {
+    run();
+    ADD_FAILURE() << "accepted; expected an error with '" << *parts.begin() << "'";
+  } catch (const InputError& e) {
+    for (const char* part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 
 TEST(Lattice, FccCubeCountsBondsAndCoordination) {
@@ -288,24 +299,14 @@ TEST(HexMesh, BadElementsAreErrorsNamingTheBody) {
   // An inverted element (its top face below its bottom one).
   auto m = geometry::mesh_box(Vec3::Zero(), Vec3(1e-3, 1e-3, 1e-3), {}, 1e-3, 2703);
   for (std::size_t k = 0; k < 4; ++k) std::swap(m.hex8[0][k], m.hex8[0][k + 4]);
-  try {
-    (void)geometry::check_quality(m, "lid");
-    ADD_FAILURE() << "inverted element accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("fem body 'lid': element 0 is inverted"), std::string::npos) << e.what();
-  }
+  expect_input_error([&] { (void)geometry::check_quality(m, "lid"); }, {"fem body 'lid': element 0 is inverted"});
   // A 0.1 mm wall, one element through it, 20 mm in plane: aspect ratio 200.
   io::ShapeSpec s;
   s.type = "hollow_box";
   s.max = Vec3(40e-3, 40e-3, 40e-3);
   s.wall = 0.1e-3;
-  try {
-    (void)geometry::check_quality(geometry::mesh_shape(s, 20e-3, 1, 2703, "shell"), "shell");
-    ADD_FAILURE() << "aspect ratio 200 accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("fem body 'shell'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("aspect ratio"), std::string::npos) << e.what();
-  }
+  expect_input_error([&] { (void)geometry::check_quality(geometry::mesh_shape(s, 20e-3, 1, 2703, "shell"), "shell"); },
+                     {"fem body 'shell'", "aspect ratio"});
 }
 
 TEST(Discretize, FemShapesOtherThanTheFourAreRefused) {
@@ -315,24 +316,20 @@ TEST(Discretize, FemShapesOtherThanTheFourAreRefused) {
       "  - {name: can, method: fem, material: al, shape: {type: cylinder, start: [0, 0, 0], end: [0, 0, 10 mm], "
       "radius: 3 mm}, spacing: 1 mm}\n");
   EXPECT_GT(m.mesh.element_count(), 0u);
-  try {
-    (void)discretize_text(
-        head +
-        "  - {name: tip, method: fem, material: al, shape: {type: cone, start: [0, 0, 0], end: [0, 0, 10 mm], "
-        "radius_start: 0, radius_end: 3 mm}, spacing: 1 mm}\n");
-    ADD_FAILURE() << "fem cone accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("fem body 'tip' is a cone"), std::string::npos) << e.what();
-  }
-  try {
-    (void)discretize_text(
-        head +
-        "  - {name: a, material: al, shape: {type: hollow_box, min: [0, 0, 0], max: [9 mm, 9 mm, 9 mm], wall: 1 mm}, "
-        "spacing: 0.5 mm, wall_elements: 2}\n");
-    ADD_FAILURE() << "wall_elements on a dem body accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("wall_elements"), std::string::npos) << e.what();
-  }
+  expect_input_error(
+      [&] {
+        (void)discretize_text(head +
+                              "  - {name: tip, method: fem, material: al, shape: {type: cone, start: [0, 0, 0], "
+                              "end: [0, 0, 10 mm], radius_start: 0, radius_end: 3 mm}, spacing: 1 mm}\n");
+      },
+      {"fem body 'tip' is a cone"});
+  expect_input_error(
+      [&] {
+        (void)discretize_text(head +
+                              "  - {name: a, material: al, shape: {type: hollow_box, min: [0, 0, 0], max: [9 mm, "
+                              "9 mm, 9 mm], wall: 1 mm}, spacing: 0.5 mm, wall_elements: 2}\n");
+      },
+      {"wall_elements", "fem bodies of shape hollow_box only"});
 }
 
 // Joined FEM bodies share the nodes where they touch: two 10 x 4 x 2 mm boxes end to end at
@@ -365,18 +362,17 @@ TEST(Discretize, JoinedFemBodiesShareTheirNodes) {
   mass = std::accumulate(boxed.mesh.node_mass.begin(), boxed.mesh.node_mass.end(), 0.0);
   const double volume = 20e-3 * 20e-3 * 20e-3 - 16e-3 * 16e-3 * 16e-3 + 16e-3 * 16e-3 * 2e-3;
   EXPECT_NEAR(mass, rho * volume, 1e-12 * mass);
-  try {
-    (void)discretize_text(
-        head +
-        "  - {name: a, method: fem, material: al, shape: {type: box, min: [0, 0, 0], max: [10 mm, 4 mm, 2 mm]}, "
-        "spacing: 1 mm, joined_with: b}\n"
-        "  - {name: b, method: fem, material: al, shape: {type: box, min: [10 mm, 0, 0], max: [20 mm, 4 mm, 2 mm]}, "
-        "spacing: 0.7 mm}\n");
-    ADD_FAILURE() << "mismatched meshes accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("is joined with"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("do not meet node to node"), std::string::npos) << e.what();
-  }
+  expect_input_error(
+      [&] {
+        (void)discretize_text(
+            head +
+            "  - {name: a, method: fem, material: al, shape: {type: box, min: [0, 0, 0], max: [10 mm, 4 mm, 2 mm]}, "
+            "spacing: 1 mm, joined_with: b}\n"
+            "  - {name: b, method: fem, material: al, shape: {type: box, min: [10 mm, 0, 0], max: [20 mm, 4 mm, 2 "
+            "mm]}, "
+            "spacing: 0.7 mm}\n");
+      },
+      {"is joined with", "do not meet node to node"});
 }
 
 TEST(CadSolid, InsideTestAndVolumeOfShippedSolids) {
