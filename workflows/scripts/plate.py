@@ -23,6 +23,7 @@ import matplotlib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import anchors as empirical  # noqa: E402
+from runinfo import step_bounds  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -194,6 +195,7 @@ def markdown(damage, last, run, time, figure, label, anchors=(), arrived=()):
             ("internal energy / hourglass energy", f"{internal:.3g} J / {hourglass:.3g} J (hourglass / internal {share})"),
             ("ledger balance", f"{last.get('balance', 0.0):.3g} J"),
             ("steps, wall time", f"{int(run['steps'])}, {float(run['wall_seconds']):.1f} s"),
+            ("time step set by", step_bounds(run)),
             ("time by effect", ", ".join(f"{n.decode() if isinstance(n, bytes) else n} {float(t):.1f} s" for n, t in
                                          zip(np.atleast_1d(run.get("effects", [])), np.atleast_1d(run.get("effect_seconds", []))))
              or "–")]

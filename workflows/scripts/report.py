@@ -21,6 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
+from runinfo import step_bounds  # noqa: E402
 
 MM = 1e3  # the size axis is drawn in millimetres
 SSBM_SLOPE = -1.71  # N(L_c) = 0.1 M^0.75 L_c^-1.71 (Johnson et al. 2001)
@@ -105,7 +106,7 @@ def solver_cost(run):
             seconds = [float(x) for x in np.atleast_1d(attrs.get("effect_seconds", []))]
             return {"particles": f["particles/position"].shape[0] if "particles/position" in f else 0,
                     "effects": list(zip(effects, seconds)),
-                    "steps": int(attrs["steps"]), "wall": float(attrs["wall_seconds"]),
+                    "steps": int(attrs["steps"]), "wall": float(attrs["wall_seconds"]), "bounds": step_bounds(attrs),
                     "ranks": int(attrs["ranks"]), "rate": float(attrs["particle_steps_per_second"]),
                     "peak": float(attrs["peak_resident_bytes"]) if "peak_resident_bytes" in attrs else None}
     except (OSError, KeyError):
@@ -253,6 +254,7 @@ def markdown(stats_path, info, runs, experiment, title, figures):
         row("solver: particles, steps, ranks", [f"{c['particles']}, {c['steps']}, {c['ranks']}" if c else "–"
                                                  for c in costs])
         row("solver wall time (s)", [fmt(c["wall"]) if c else "–" for c in costs])
+        row("solver time step set by", [c["bounds"] if c else "–" for c in costs])
         row("solver particle-steps per second", [fmt(c["rate"]) if c else "–" for c in costs])
         row("solver peak memory (MB)", [fmt(c["peak"] / 1e6) if c and c["peak"] else "–" for c in costs])
         row("solver time by effect (s)", [", ".join(f"{n} {t:.0f}" if t >= 10 else f"{n} {t:.1f}" for n, t in c["effects"])
