@@ -197,11 +197,12 @@ Model discretize(const io::Scene& scene, const materials::Library& library, Disc
       // A hollow FEM box's elements are spacing^2 in plane and wall / wall_elements through it.
       double element_height = spec.spacing;
       if (spec.method == Method::fem && spec.shape.type == "hollow_box")
-        element_height = spec.shape.wall / (spec.wall_elements > 0
-                                                ? spec.wall_elements
-                                                : std::max(1.0, std::round(spec.shape.wall / spec.spacing)));
-      const double count = dem ? volume / materials::volume_per_particle(materials::parse_lattice(spec.lattice), spec.spacing)
-                               : volume / (spec.spacing * spec.spacing * element_height);
+        element_height =
+            spec.shape.wall /
+            (spec.wall_elements > 0 ? spec.wall_elements : std::max(1.0, std::round(spec.shape.wall / spec.spacing)));
+      const double count =
+          dem ? volume / materials::volume_per_particle(materials::parse_lattice(spec.lattice), spec.spacing)
+              : volume / (spec.spacing * spec.spacing * element_height);
       const double need = count * (dem ? planned_bytes_per_particle : planned_bytes_per_element);
       bytes += need;
       if (need > largest) largest = need, largest_count = count, largest_body = b;
