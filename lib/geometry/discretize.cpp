@@ -279,8 +279,13 @@ Model discretize(const io::Scene& scene, const materials::Library& library, Disc
         reports[b].max_aspect_ratio = quality.max_aspect_ratio;
         std::vector<Index> node_of(hex.node_position.size());
         for (std::size_t n = 0; n < hex.node_position.size(); ++n) {
-          auto [it, fresh] = shared.try_emplace(key_of(hex.node_position[n]), static_cast<Index>(mesh.node_count()));
-          node_of[n] = it->second;
+          bool fresh = true;
+          node_of[n] = static_cast<Index>(mesh.node_count());
+          if (group.size() > 1) {  // a body of its own shares no node
+            auto [it, inserted] = shared.try_emplace(key_of(hex.node_position[n]), node_of[n]);
+            node_of[n] = it->second;
+            fresh = inserted;
+          }
           if (fresh) {
             mesh.node_id.push_back(static_cast<Index>(mesh.node_id.size()));
             mesh.node_position.push_back(hex.node_position[n]);
