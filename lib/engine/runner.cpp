@@ -382,10 +382,14 @@ void Runner::write_bounds(h5::File& f, const std::string& group) const {
   f.set_attr(group, "dt_bound_time", time);
 }
 
+std::string Runner::last_bound() const {
+  return sim_.bound_label(parallel_ ? parallel_->bound_code() : sim_.bound_code());
+}
+
 double Runner::next_dt() {
   const Model& model = sim_.model();
   double stable = parallel_ ? parallel_->stable_dt() : sim_.stable_dt();
-  next_bound_ = sim_.bound_label(parallel_ ? parallel_->bound_code() : sim_.bound_code());
+  next_bound_ = last_bound();
   // The first step after a restart takes the bound the interrupted run had found for it
   // (an effect may have changed the state after its last force evaluation, e.g. converted
   // elements into bonded particles, whose bond bound the next evaluation only sees).
@@ -595,7 +599,7 @@ RunSummary Runner::run() {
       std::ostringstream what;
       what << "the time step fell to " << log::format_quantity(dt, "s") << ", below " << collapsed_step
            << " of this run's first step " << log::format_quantity(first_dt, "s");
-      fail(what.str(), parallel_ ? std::string("the smallest bound over the ranks") : "bound by " + sim_.bounding_effect());
+      fail(what.str(), "bound by " + next_bound_);
     }
     dt_min_ = std::min(dt_min_, dt);
     dt_max_ = std::max(dt_max_, dt);
@@ -635,7 +639,7 @@ RunSummary Runner::run() {
       Ledger l = ledger();
       sync();
       next_stable_dt_ = parallel_ ? parallel_->stable_dt() : sim_.stable_dt();
-      next_stable_bound_ = sim_.bound_label(parallel_ ? parallel_->bound_code() : sim_.bound_code());
+      next_stable_bound_ = last_bound();
       write_file(options_.checkpoint, l);
     }
     std::ostringstream detail;
@@ -650,7 +654,7 @@ RunSummary Runner::run() {
   Ledger final_ledger = ledger();
   sync();
   next_stable_dt_ = parallel_ ? parallel_->stable_dt() : sim_.stable_dt();
-  next_stable_bound_ = sim_.bound_label(parallel_ ? parallel_->bound_code() : sim_.bound_code());
+  next_stable_bound_ = last_bound();
   write_file(options_.output, final_ledger);
 
   RunSummary summary;

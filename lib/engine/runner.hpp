@@ -151,6 +151,8 @@ class Runner {
   // whole-model change): steps and model time, over the whole run (restarts continue them).
   std::string next_bound_;
   std::map<std::string, std::pair<std::int64_t, double>> bounds_;
+  // What set the last stable step (serial or decomposed), as Simulation::bound_label names it.
+  [[nodiscard]] std::string last_bound() const;
   // /run or /run/state attributes dt_bound_labels, dt_bound_steps, dt_bound_time.
   void write_bounds(h5::File& f, const std::string& group) const;
   std::vector<Vec3> good_position_, good_velocity_, good_node_position_, good_node_velocity_;

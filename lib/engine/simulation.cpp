@@ -47,14 +47,6 @@ std::string Simulation::bound_label(int code) const {
   return effects_[static_cast<std::size_t>(code / parts_per_effect)]->bound_label(code % parts_per_effect);
 }
 
-std::string Simulation::bounding_effect() const {
-  std::string name = "none";
-  double dt = std::numeric_limits<double>::infinity();
-  for (const auto& e : effects_)
-    if (double d = e->stable_dt(model_); d < dt) dt = d, name = std::string(e->name());
-  return name;
-}
-
 double choose_time_step(const RunSettings& run, double stable) {
   if (run.dt) {
     if (*run.dt > stable) {

@@ -45,8 +45,6 @@ class Simulation {
   // after a step that changed the whole model, the one found before the change (the effects
   // see new particles and bonds only at their next force evaluation).
   [[nodiscard]] double stable_dt() const;
-  // Name of the effect whose bound is stable_dt() ("none" without a bound).
-  [[nodiscard]] std::string bounding_effect() const;
   // What set the last stable_dt(): effect index * parts_per_effect + the effect's bound part;
   // -1 for none or for the step held across a whole-model change. bound_label names a code.
   static constexpr int parts_per_effect = 4;

@@ -129,6 +129,9 @@ inline double hex8_max_face_area(const HexCoords& c) {
   return 0.5 * std::sqrt(amax);
 }
 
+// det J of the trilinear map at natural coordinates (xi, eta, zeta) in [-1, 1]^3.
+double hex8_jacobian(const HexCoords& c, double xi, double eta, double zeta);
+
 // Exact volume by 2x2x2 Gauss quadrature of det J (exact for the trilinear map; used to
 // check hex8_gradient and for mesh set-up, not in the hot loop).
 double hex8_volume_gauss(const HexCoords& c);

@@ -178,7 +178,6 @@ void MasspointContact::append_power(const Model& model, const std::vector<Push>&
   // A pair's dashpot power on the relative motion of its point and the face's closest point:
   // summed over the pairs, the dashpot terms above.
   for (const auto& pd : pairs) {
-    if (!(pd.share > 0)) continue;
     Vec3 relative = model.particles.velocity[pd.point];
     for (int v = 0; v < 3; ++v) relative -= pd.weight[v] * model.mesh.node_velocity[pd.node[v]];
     out.heating.emplace_back(pd.element, pd.share * pd.force.dot(relative));
@@ -455,8 +454,8 @@ void MasspointContact::find_contacts(Model& model) {
       dashpot_on_point += f_dashpot;
       for (int v = 0; v < 3; ++v)
         push_to(static_cast<std::size_t>(face.node[tri[best_tri][v]]), true, -best_w[v] * f, -best_w[v] * f_dashpot);
-      if (dashpot != 0) {
-        PairDashpot pd{face.element, i, {}, best_w, f_dashpot, heating_share(model, i, face.element)};
+      if (const double share = heating_share(model, i, face.element); dashpot != 0 && share > 0) {
+        PairDashpot pd{face.element, i, {}, best_w, f_dashpot, share};
         for (int v = 0; v < 3; ++v) pd.node[v] = static_cast<std::size_t>(face.node[tri[best_tri][v]]);
         pair_dashpots_.push_back(pd);
       }

@@ -124,8 +124,8 @@ class MasspointContact : public Effect {
     Vec3 dashpot = Vec3::Zero();  // N, the dashpot's share of force
   };
   std::vector<Push> pushes_, previous_pushes_;
-  // The dashpot force of each pair of the last and the previous evaluation (on the point; its
-  // nodes take -w times it), for the heat its work puts into the face's element.
+  // The dashpot force of each heating pair (share > 0) of the last and the previous evaluation
+  // (on the point; its nodes take -w times it), for the heat its work puts into the face's element.
   struct PairDashpot {
     std::size_t element, point;
     std::array<std::size_t, 3> node;

@@ -14,6 +14,7 @@
 #include "core/log.hpp"
 #include "coupling/interface.hpp"
 #include "coupling/scene_key.hpp"
+#include "fem/hex8.hpp"
 #include "geometry/hexmesh.hpp"
 #include "geometry/lattice.hpp"
 #include "geometry/shapes.hpp"
@@ -72,12 +73,11 @@ std::vector<std::uint8_t> nodes_of_body(const Mesh& mesh, std::int32_t only) {
 // by one of its elements is a mismatch of the two meshes there.
 void check_joined_meshes(const Mesh& mesh, std::size_t first_element, const std::vector<std::size_t>& group,
                          const io::Scene& scene, const std::vector<std::unique_ptr<Shape>>& shapes) {
-  static constexpr int face[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                                     {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
   std::map<std::array<Index, 4>, int> count;
   auto key = [&](std::size_t e, int f) {
     std::array<Index, 4> k{};
-    for (int c = 0; c < 4; ++c) k[static_cast<std::size_t>(c)] = mesh.hex8[e][static_cast<std::size_t>(face[f][c])];
+    for (int c = 0; c < 4; ++c)
+      k[static_cast<std::size_t>(c)] = mesh.hex8[e][static_cast<std::size_t>(fem::hex8_faces[f][c])];
     std::sort(k.begin(), k.end());
     return k;
   };
@@ -88,8 +88,9 @@ void check_joined_meshes(const Mesh& mesh, std::size_t first_element, const std:
       if (count[key(e, f)] != 1) continue;
       Vec3 centre = Vec3::Zero();
       for (int c = 0; c < 4; ++c)
-        centre +=
-            mesh.node_position[static_cast<std::size_t>(mesh.hex8[e][static_cast<std::size_t>(face[f][c])])] / 4.0;
+        centre += mesh.node_position[static_cast<std::size_t>(
+                      mesh.hex8[e][static_cast<std::size_t>(fem::hex8_faces[f][c])])] /
+                  4.0;
       const auto body = static_cast<std::size_t>(mesh.element_body[e]);
       for (std::size_t other : group)
         if (other != body && shapes[other]->contains(centre))

@@ -1,7 +1,6 @@
 #include "geometry/hexmesh.hpp"
 
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,13 +9,21 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "fem/hex8.hpp"
 
 namespace shard::geometry {
+
+namespace {
+
+// Elements along a length at element size h: max(1, round(length / h)).
+Index cells_for(double length, double h) { return std::max<Index>(1, static_cast<Index>(std::llround(length / h))); }
+
+}  // namespace
 
 HexMesh mesh_box(const Vec3& min, const Vec3& max, const io::TransformSpec& transform, double h, double rho) {
   HexMesh m;
   const Vec3 size = max - min;
-  for (int a = 0; a < 3; ++a) m.cells[a] = std::max<Index>(1, static_cast<Index>(std::llround(size[a] / h)));
+  for (int a = 0; a < 3; ++a) m.cells[a] = cells_for(size[a], h);
   const Index nx = m.cells[0], ny = m.cells[1], nz = m.cells[2];
   const Vec3 step(size.x() / static_cast<double>(nx), size.y() / static_cast<double>(ny),
                   size.z() / static_cast<double>(nz));
@@ -51,42 +58,19 @@ HexMesh mesh_box(const Vec3& min, const Vec3& max, const io::TransformSpec& tran
   return m;
 }
 
-}  // namespace shard::geometry
-
-namespace shard::geometry {
 namespace {
 
-// Corner n of the parent cube [-1, 1]^3 in VTK_HEXAHEDRON order.
-constexpr int corner_sign[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
-                                   {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}};
-
-// Determinant of the Jacobian of the trilinear map of corners x at parent coordinates (a, b, c).
-double jacobian(const std::array<Vec3, 8>& x, double a, double b, double c) {
-  Eigen::Matrix3d j = Eigen::Matrix3d::Zero();
-  for (int n = 0; n < 8; ++n) {
-    const double sa = corner_sign[n][0], sb = corner_sign[n][1], sc = corner_sign[n][2];
-    const Vec3 gradient(sa * (1 + sb * b) * (1 + sc * c), sb * (1 + sa * a) * (1 + sc * c),
-                        sc * (1 + sa * a) * (1 + sb * b));
-    j += x[static_cast<std::size_t>(n)] * gradient.transpose() / 8.0;
+// The cell's corners relative to its node 0, as the FEM solid takes them (fem/hex8.hpp).
+fem::HexCoords coords_of(const std::vector<Vec3>& node, const std::array<Index, 8>& cell) {
+  fem::HexCoords c;
+  const Vec3& x0 = node[static_cast<std::size_t>(cell[0])];
+  for (std::size_t n = 0; n < 8; ++n) {
+    const Vec3 d = node[static_cast<std::size_t>(cell[n])] - x0;
+    c.x[n] = d.x();
+    c.y[n] = d.y();
+    c.z[n] = d.z();
   }
-  return j.determinant();
-}
-
-// The element's volume by 2 x 2 x 2 Gauss points: exact, det J of a trilinear map being of
-// degree at most two in each parent coordinate.
-double volume_of(const std::array<Vec3, 8>& x) {
-  const double g = 1.0 / std::sqrt(3.0);
-  double v = 0;
-  for (double a : {-g, g})
-    for (double b : {-g, g})
-      for (double c : {-g, g}) v += jacobian(x, a, b, c);
-  return v;
-}
-
-std::array<Vec3, 8> corners(const std::vector<Vec3>& node, const std::array<Index, 8>& cell) {
-  std::array<Vec3, 8> x;
-  for (std::size_t n = 0; n < 8; ++n) x[n] = node[static_cast<std::size_t>(cell[n])];
-  return x;
+  return c;
 }
 
 // A mesh in local coordinates being built: nodes, and cells turned so that they are not inverted.
@@ -99,7 +83,7 @@ struct LocalMesh {
     return static_cast<Index>(node.size() - 1);
   }
   void cell(std::array<Index, 8> c) {
-    if (jacobian(corners(node, c), 0, 0, 0) < 0) {
+    if (fem::hex8_jacobian(coords_of(node, c), 0, 0, 0) < 0) {
       // Mirror the parent cube (swap the bottom and top faces): the same element, not inverted.
       for (std::size_t k = 0; k < 4; ++k) std::swap(c[k], c[k + 4]);
     }
@@ -107,7 +91,7 @@ struct LocalMesh {
   }
   [[nodiscard]] double volume() const {
     double v = 0;
-    for (const auto& c : hex8) v += volume_of(corners(node, c));
+    for (const auto& c : hex8) v += fem::hex8_volume_gauss(coords_of(node, c));
     return v;
   }
   // World positions, element volumes and lumped masses.
@@ -118,7 +102,7 @@ struct LocalMesh {
     m.hex8 = hex8;
     m.node_mass.assign(node.size(), 0.0);
     for (const auto& c : hex8) {
-      const double v = volume_of(corners(m.node_position, c));
+      const double v = fem::hex8_volume_gauss(coords_of(m.node_position, c));
       m.element_volume.push_back(v);
       for (Index n : c) m.node_mass[static_cast<std::size_t>(n)] += rho * v / 8.0;
     }
@@ -133,8 +117,6 @@ std::vector<double> grid_lines(double a, double b, Index n) {
     x.push_back(i == n ? b : a + (b - a) * static_cast<double>(i) / static_cast<double>(n));
   return x;
 }
-
-Index cells_for(double length, double h) { return std::max<Index>(1, static_cast<Index>(std::llround(length / h))); }
 
 LocalMesh hollow_box(const io::ShapeSpec& s, double h, int wall_elements) {
   const Index through = wall_elements > 0 ? wall_elements : cells_for(s.wall, h);
@@ -334,18 +316,16 @@ HexMesh mesh_shape(const io::ShapeSpec& shape, double h, int wall_elements, doub
 
 MeshQuality check_quality(const HexMesh& mesh, const std::string& body) {
   MeshQuality q;
-  static constexpr int edge[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
-                                      {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   for (std::size_t e = 0; e < mesh.hex8.size(); ++e) {
-    const auto x = corners(mesh.node_position, mesh.hex8[e]);
-    const double v = volume_of(x);
+    const fem::HexCoords c = coords_of(mesh.node_position, mesh.hex8[e]);
+    const double v = fem::hex8_volume_gauss(c);
     double j_min = std::numeric_limits<double>::infinity();
-    for (const auto& c : corner_sign) j_min = std::min(j_min, jacobian(x, c[0], c[1], c[2]));
+    for (const auto& n : fem::hex8_natural) j_min = std::min(j_min, fem::hex8_jacobian(c, n[0], n[1], n[2]));
     double longest = 0, shortest = std::numeric_limits<double>::infinity();
-    for (const auto& k : edge) {
-      const double l = (x[static_cast<std::size_t>(k[1])] - x[static_cast<std::size_t>(k[0])]).norm();
-      longest = std::max(longest, l);
-      shortest = std::min(shortest, l);
+    for (const auto& k : fem::hex8_edges) {
+      const Vec3 d(c.x[k[1]] - c.x[k[0]], c.y[k[1]] - c.y[k[0]], c.z[k[1]] - c.z[k[0]]);
+      longest = std::max(longest, d.norm());
+      shortest = std::min(shortest, d.norm());
     }
     const double ratio = j_min / (std::abs(v) / 8.0), aspect = longest / shortest;
     if (!(ratio > 0))

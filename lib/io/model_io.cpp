@@ -188,10 +188,14 @@ void write_config(h5::File& f, const Model& model) {
   f.set_attr("/config", "parameters", parameters);
   if (model.run.hourglass_coefficient) f.set_attr("/config", "hourglass_coefficient", *model.run.hourglass_coefficient);
   f.set_attr("/config", "masspoint_damping", model.run.masspoint_damping);
-  std::ostringstream share;  // every bit of the share, or the rule
-  share.precision(17);
-  share << model.run.impact_heating.value_or(0.0);
-  f.set_attr("/config", "impact_heating", model.run.impact_heating ? share.str() : std::string("shock_partition"));
+  std::string heating = "shock_partition";
+  if (model.run.impact_heating) {
+    std::ostringstream share;  // every bit of it
+    share.precision(17);
+    share << *model.run.impact_heating;
+    heating = share.str();
+  }
+  f.set_attr("/config", "impact_heating", heating);
 }
 
 // A value as the messages print it: six significant digits, "nan" and "inf" as such.

@@ -12,6 +12,7 @@
 #include <tuple>
 
 #include "core/error.hpp"
+#include "fem/hex8.hpp"
 #include "geometry/discretize.hpp"
 #include "geometry/hexmesh.hpp"
 #include "geometry/lattice.hpp"
@@ -205,11 +206,9 @@ struct FaceCount {
   double exterior_area = 0;
 };
 FaceCount count_faces(const geometry::HexMesh& m) {
-  static constexpr int face[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                                     {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
   std::map<std::array<Index, 4>, std::pair<int, double>> faces;
   for (const auto& cell : m.hex8)
-    for (const auto& f : face) {
+    for (const auto& f : fem::hex8_faces) {
       std::array<Index, 4> key{cell[f[0]], cell[f[1]], cell[f[2]], cell[f[3]]};
       const auto x = [&](int k) { return m.node_position[static_cast<std::size_t>(key[k])]; };
       const double area = 0.5 * (x(2) - x(0)).cross(x(3) - x(1)).norm();
