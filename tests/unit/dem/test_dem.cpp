@@ -142,6 +142,59 @@ TEST(Bonds, StableTimeStepIsTheChainLimit) {
   EXPECT_NEAR(bonds.stable_dt(model), 1.0 / std::sqrt(stiffening * k / m), 1e-9 / std::sqrt(stiffening * k / m));
 }
 
+// omega_max^2 of the bonded lattice at rest, from below: the Rayleigh quotient of
+// M^(-1/2) K M^(-1/2) after `iterations` power iterations from the mode in which the lattice
+// planes x = n h move along x in antiphase (the top of the fcc and sc branches, q = (pi/h, 0, 0)).
+// K y is the force the bonds give for a displacement eps y, over eps (the law is linear to
+// ~1e-9 at that amplitude; at rest the forces are zero).
+double lattice_omega2(Model model, double h, int iterations) {
+  const std::size_t n = model.particles.size();
+  const std::vector<Vec3> rest = model.particles.position;
+  std::vector<Vec3> y(n);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  for (std::size_t i = 0; i < n; ++i)
+    y[i] = Vec3((std::lround(rest[i].x() / h) % 2 == 0 ? 1.0 : -1.0) + noise(rng), noise(rng), noise(rng));
+  BondsEffect bonds(model);
+  const double eps = 1e-9 * h;
+  double rayleigh = 0;
+  for (int it = 0; it < iterations; ++it) {
+    double norm2 = 0;
+    for (const auto& v : y) norm2 += v.squaredNorm();
+    for (auto& v : y) v /= std::sqrt(norm2);
+    for (std::size_t i = 0; i < n; ++i)
+      model.particles.position[i] = rest[i] + eps * y[i] / std::sqrt(model.particles.mass[i]);
+    model.particles.force.assign(n, Vec3::Zero());
+    bonds.add_forces(model);
+    rayleigh = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 ky = -model.particles.force[i] / (eps * std::sqrt(model.particles.mass[i]));
+      rayleigh += ky.dot(y[i]);
+      y[i] = ky;
+    }
+  }
+  return rayleigh;
+}
+
+TEST(Bonds, StableTimeStepIsBelowTheLatticeLimit) {
+  // For the infinite fcc and sc lattices (docs/dem.md, "Stable time step") omega_max^2 is 8 k/m
+  // and 12 k/m, and the Gershgorin sum gives 24 and 36 k/m: its step is 1/sqrt(3) = 0.577 of the
+  // limit. A 6 x 6 x 6 cube with free faces has its largest frequency a little below the
+  // infinite lattice's (0.97 of it by 300 power iterations on the bonds' own forces): the
+  // bound must stay above it (stability), here by the factor 1.7-1.9.
+  for (const char* lattice : {"fcc", "sc"}) {
+    Model model = demtest::add_body_model(lattice);
+    BondsEffect bonds(model);
+    const double omega2_bound = std::pow(2.0 / bonds.stable_dt(model), 2);
+    const double k_over_m = model.bonds.stiffness[0] / model.particles.mass[0];
+    EXPECT_NEAR(omega2_bound / k_over_m, std::string(lattice) == "fcc" ? 24.0 : 36.0, 1e-9) << lattice;
+    const double ratio = std::sqrt(lattice_omega2(model, 1e-4, 300) / omega2_bound);
+    EXPECT_LT(ratio, 1.0 / std::sqrt(3.0)) << lattice;
+    EXPECT_GT(ratio, 0.95 / std::sqrt(3.0)) << lattice;
+    std::printf("%s: omega_max / bound = %.4f\n", lattice, ratio);
+  }
+}
+
 TEST(Bonds, ForcesAreEqualAndOppositeAndSumToZero) {
   Model model = demtest::add_body_model("fcc");
   for (auto& x : model.particles.position) x += 1e-6 * Vec3(std::sin(1e4 * x[0]), std::cos(2e4 * x[1]), 0.3);
