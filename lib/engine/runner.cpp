@@ -67,16 +67,12 @@ History History::read(const h5::File& file) {
   return h;
 }
 
-std::vector<std::string> recorded_effects(const h5::File& file) {
-  if (!file.exists("/run") || !file.has_attr("/run", "effects")) return {};
-  return file.attr_strings("/run", "effects");
-}
-
 Runner::Runner(Simulation& simulation, RunOptions options) : sim_(simulation), options_(std::move(options)) {
   if (options_.checkpoint.empty() && options_.checkpoint_every > 0)
     options_.checkpoint = with_suffix(options_.output, ".checkpoint.h5");
   tracers_.resize(sim_.model().tracers.size());
   if (!options_.census_lc.empty()) census_ = fragments::Census(options_.census_lc);
+  for (const auto& effect : sim_.effects()) census_mesh_ = census_mesh_ || effect->name() == "fem_elastic";
 }
 
 void Runner::restore(const h5::File& file) {
@@ -230,7 +226,7 @@ void Runner::record() {
   sync();
   if (!root()) return;
   Model& model = sim_.model();
-  if (!census_.empty()) census_.sample(model);
+  if (!census_.empty()) census_.sample(model, census_mesh_);
   if (options_.vtk_dir) write_vtk();
 }
 

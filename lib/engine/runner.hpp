@@ -125,6 +125,7 @@ class Runner {
   History history_;
   std::vector<TracerSeries> tracers_;
   fragments::Census census_;
+  bool census_mesh_ = false;  // the census counts the FEM pieces: the run moves the mesh
   std::vector<std::pair<double, std::string>> vtk_particles_, vtk_mesh_;  // (time, file name)
   double initial_total_ = 0;
   double peak_before_ = 0;  // B, peak resident memory of the run a restart continues
@@ -165,8 +166,5 @@ class Runner {
   std::int64_t good_step_ = 0;
   Stopwatch clock_;                     // wall time of this invocation
 };
-
-// The effect names a restartable file was run with (/run@effects), or empty if it has none.
-std::vector<std::string> recorded_effects(const h5::File& file);
 
 }  // namespace shard

@@ -13,17 +13,19 @@
 namespace shard::fragments {
 namespace {
 
-void check_particles(const Particles& p, const std::string& source) {
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (!(p.mass[k] > 0) || !std::isfinite(p.mass[k]))
-      throw InputError(source + ": dataset '/particles/mass' row " + std::to_string(k) + " is " +
-                       std::to_string(p.mass[k]) + "; every particle needs a positive mass");
-    if (!p.position[k].allFinite())
-      throw InputError(source + ": dataset '/particles/position' row " + std::to_string(k) + " is not finite");
-    if (!p.velocity[k].allFinite())
-      throw InputError(source + ": dataset '/particles/velocity' row " + std::to_string(k) + " is not finite");
-    if (!(p.radius[k] >= 0))
-      throw InputError(source + ": dataset '/particles/radius' row " + std::to_string(k) + " is negative");
+// Every member needs a positive mass and a finite position and velocity: the columns
+// `prefix` + mass, position, velocity of one kind of member ("/particles/", "/mesh/node_").
+void check_members(const std::string& source, const std::string& prefix, const std::string& kind,
+                   const std::vector<double>& mass, const std::vector<Vec3>& position,
+                   const std::vector<Vec3>& velocity) {
+  for (std::size_t k = 0; k < mass.size(); ++k) {
+    if (!(mass[k] > 0) || !std::isfinite(mass[k]))
+      throw InputError(source + ": dataset '" + prefix + "mass' row " + std::to_string(k) + " is " +
+                       std::to_string(mass[k]) + "; every " + kind + " needs a positive mass");
+    if (!position[k].allFinite())
+      throw InputError(source + ": dataset '" + prefix + "position' row " + std::to_string(k) + " is not finite");
+    if (!velocity[k].allFinite())
+      throw InputError(source + ": dataset '" + prefix + "velocity' row " + std::to_string(k) + " is not finite");
   }
 }
 
@@ -46,25 +48,45 @@ std::vector<T> permute(const std::vector<T>& v, const std::vector<std::size_t>& 
 
 Catalogue extract(const Model& model, const Options& options, const std::string& source) {
   const Particles& p = model.particles;
-  const std::size_t n = p.size();
-  check_particles(p, source);
+  const Mesh& mesh = model.mesh;
+  const std::size_t n = p.size(), nodes = options.mesh ? mesh.node_count() : 0;
+  check_members(source, "/particles/", "particle", p.mass, p.position, p.velocity);
+  for (std::size_t k = 0; k < n; ++k)
+    if (!(p.radius[k] >= 0))
+      throw InputError(source + ": dataset '/particles/radius' row " + std::to_string(k) + " is negative");
+  if (options.mesh)
+    check_members(source, "/mesh/node_", "node", mesh.node_mass, mesh.node_position, mesh.node_velocity);
   Activity activity("cataloguing the fragments of " + source);
-  Labels labels = label_components(n, model.bonds);
+  Labels labels = label_components(model, options.mesh);
   const std::size_t f_count = labels.count;
+  const auto label = [&](std::size_t v) { return v < n ? labels.particle_fragment[v] : labels.node_fragment[v - n]; };
 
-  // Members of each fragment in CSR form (counting sort: linear).
+  // Members of each fragment in CSR form (counting sort: linear), particles k and nodes n + k.
   std::vector<std::size_t> offset(f_count + 1, 0);
-  for (Index f : labels.particle_fragment) ++offset[f + 1];
+  for (std::size_t v = 0; v < n + nodes; ++v) ++offset[static_cast<std::size_t>(label(v)) + 1];
   std::partial_sum(offset.begin(), offset.end(), offset.begin());
-  std::vector<std::size_t> members(n);
+  std::vector<std::size_t> members(n + nodes);
   {
     std::vector<std::size_t> cursor(offset.begin(), offset.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) members[cursor[labels.particle_fragment[k]]++] = k;
+    for (std::size_t v = 0; v < n + nodes; ++v) members[cursor[static_cast<std::size_t>(label(v))]++] = v;
   }
+  // A node's body and material: those of the first intact element using it, else of the first
+  // element using it.
+  std::vector<std::int32_t> node_body(nodes, -1), node_material(nodes, -1);
+  const std::size_t elements = options.mesh ? mesh.element_count() : 0;
+  for (bool intact_only : {true, false})
+    for (std::size_t e = 0; e < elements; ++e) {
+      if (intact_only && !intact_element(model, e)) continue;
+      for (Index a : mesh.hex8[e])
+        if (node_body[static_cast<std::size_t>(a)] < 0) {
+          node_body[static_cast<std::size_t>(a)] = mesh.element_body[e];
+          node_material[static_cast<std::size_t>(a)] = mesh.element_material[e];
+        }
+    }
 
   Catalogue c;
   c.min_particles = options.min_particles;
-  c.n_particles.resize(f_count);
+  for (auto* column : {&c.n_particles, &c.n_nodes, &c.n_elements}) column->assign(f_count, 0);
   c.mass.resize(f_count);
   c.center.resize(f_count);
   c.velocity.resize(f_count);
@@ -77,6 +99,8 @@ Catalogue extract(const Model& model, const Options& options, const std::string&
   c.body.resize(f_count);
   c.material.resize(f_count);
   c.resolved.resize(f_count);
+  for (std::size_t e = 0; e < elements; ++e)
+    if (intact_element(model, e)) ++c.n_elements[static_cast<std::size_t>(labels.node_fragment[mesh.hex8[e][0]])];
 
   std::vector<double> body_mass(std::max<std::size_t>(model.bodies.size(), 1), 0.0);
   std::vector<double> material_mass(std::max<std::size_t>(model.materials.size(), 1), 0.0);
@@ -90,25 +114,37 @@ Catalogue extract(const Model& model, const Options& options, const std::string&
     bodies_seen.clear();
     materials_seen.clear();
     for (std::size_t m = begin; m < end; ++m) {
-      const std::size_t k = members[m];
-      const double mk = p.mass[k];
+      const std::size_t v = members[m];
+      const bool particle = v < n;
+      const std::size_t k = particle ? v : v - n;
+      const double mk = particle ? p.mass[k] : mesh.node_mass[k];
+      const Vec3& x = particle ? p.position[k] : mesh.node_position[k];
       mass += mk;
-      first_moment += mk * p.position[k];
-      momentum += mk * p.velocity[k];
-      radius_sum += p.radius[k];
-      centres.push_back(p.position[k]);
-      const std::int32_t b = p.body[k], mat = p.material[k];
-      if (body_mass[b] == 0) bodies_seen.push_back(b);
-      if (material_mass[mat] == 0) materials_seen.push_back(mat);
-      body_mass[b] += mk;
-      material_mass[mat] += mk;
-      // Before the impact every particle moves with its body's initial velocity, so this
-      // sums the momentum the fragment's particles had then.
-      if (!model.bodies.empty()) parent_momentum += mk * model.bodies[b].velocity;
+      first_moment += mk * x;
+      momentum += mk * (particle ? p.velocity[k] : mesh.node_velocity[k]);
+      if (particle) {
+        radius_sum += p.radius[k];
+        ++c.n_particles[f];
+      } else {
+        ++c.n_nodes[f];
+      }
+      centres.push_back(x);
+      const std::int32_t b = particle ? p.body[k] : node_body[k], mat = particle ? p.material[k] : node_material[k];
+      if (b >= 0) {
+        if (body_mass[b] == 0) bodies_seen.push_back(b);
+        body_mass[b] += mk;
+        // Before the impact every particle and node moves with its body's initial velocity,
+        // so this sums the momentum the fragment's members had then.
+        if (!model.bodies.empty()) parent_momentum += mk * model.bodies[b].velocity;
+      }
+      if (mat >= 0) {
+        if (material_mass[mat] == 0) materials_seen.push_back(mat);
+        material_mass[mat] += mk;
+      }
     }
-    const auto count = static_cast<double>(end - begin);
-    ShapeMeasures shape = measure_shape(centres, radius_sum / count);
-    c.n_particles[f] = static_cast<std::int64_t>(end - begin);
+    // Particles are balls of their mean radius; nodes are the corners of the mesh's solid.
+    const double radius = c.n_particles[f] > 0 ? radius_sum / static_cast<double>(c.n_particles[f]) : 0.0;
+    ShapeMeasures shape = measure_shape(centres, radius);
     c.mass[f] = mass;
     c.center[f] = first_moment / mass;
     c.velocity[f] = momentum / mass;
@@ -118,15 +154,19 @@ Catalogue extract(const Model& model, const Options& options, const std::string&
     c.lc_mass[f] = lc_from_mass(mass);
     c.area[f] = shape.area;
     c.area_to_mass[f] = shape.area / mass;
-    c.body[f] = dominant(body_mass, bodies_seen);
-    c.material[f] = dominant(material_mass, materials_seen);
-    c.resolved[f] = c.n_particles[f] >= options.min_particles ? 1 : 0;
+    c.body[f] = bodies_seen.empty() ? -1 : dominant(body_mass, bodies_seen);
+    c.material[f] = materials_seen.empty() ? -1 : dominant(material_mass, materials_seen);
+    // An element does not break inside: a piece holding one is resolved down to the element size.
+    c.resolved[f] = c.n_particles[f] >= options.min_particles || c.n_elements[f] > 0 ? 1 : 0;
+    if (c.n_elements[f] == 0 && c.n_nodes[f] > 0)
+      for (std::size_t m = begin; m < end; ++m)
+        if (members[m] >= n) c.eroded_node_mass += mesh.node_mass[members[m] - n];
     if (!shape.exact_diameter) ++c.approximate_diameters;
     for (std::int32_t b : bodies_seen) body_mass[b] = 0;
     for (std::int32_t mat : materials_seen) material_mass[mat] = 0;
   }
 
-  // Order by decreasing mass; labels already follow the smallest particle index.
+  // Order by decreasing mass; labels already follow the smallest member.
   std::vector<std::size_t> order(f_count);
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return c.mass[a] > c.mass[b]; });
@@ -134,7 +174,11 @@ Catalogue extract(const Model& model, const Options& options, const std::string&
   for (std::size_t k = 0; k < f_count; ++k) new_label[order[k]] = static_cast<Index>(k);
   c.particle_fragment.resize(n);
   for (std::size_t k = 0; k < n; ++k) c.particle_fragment[k] = new_label[labels.particle_fragment[k]];
+  c.node_fragment.assign(mesh.node_count(), -1);
+  for (std::size_t k = 0; k < nodes; ++k) c.node_fragment[k] = new_label[labels.node_fragment[k]];
   c.n_particles = permute(c.n_particles, order);
+  c.n_nodes = permute(c.n_nodes, order);
+  c.n_elements = permute(c.n_elements, order);
   c.mass = permute(c.mass, order);
   c.center = permute(c.center, order);
   c.velocity = permute(c.velocity, order);
@@ -191,7 +235,10 @@ MassPoints whole_fragment_cloud(const Model& model, const Catalogue& catalogue) 
 
 void write_catalogue(h5::File& file, const Catalogue& c) {
   file.write("/fragments/particle_fragment", c.particle_fragment);
+  file.write("/fragments/node_fragment", c.node_fragment);
   file.write("/fragments/n_particles", c.n_particles);
+  file.write("/fragments/n_nodes", c.n_nodes);
+  file.write("/fragments/n_elements", c.n_elements);
   file.write("/fragments/mass", c.mass);
   file.write("/fragments/center", c.center);
   file.write("/fragments/velocity", c.velocity);
@@ -208,6 +255,7 @@ void write_catalogue(h5::File& file, const Catalogue& c) {
   file.set_attr("/fragments", "min_particles", c.min_particles);
   file.set_attr("/fragments", "resolution_lc", c.resolution_lc);
   file.set_attr("/fragments", "approximate_diameters", c.approximate_diameters);
+  file.set_attr("/fragments", "eroded_node_mass", c.eroded_node_mass);
 }
 
 Catalogue read_catalogue(const h5::File& file) {
@@ -235,6 +283,16 @@ Catalogue read_catalogue(const h5::File& file) {
   column("/fragments/body", c.body);
   column("/fragments/material", c.material);
   column("/fragments/resolved", c.resolved);
+  // Catalogues written before FEM pieces were fragments hold particles only.
+  if (file.exists("/fragments/n_elements")) {
+    column("/fragments/n_nodes", c.n_nodes);
+    column("/fragments/n_elements", c.n_elements);
+    c.node_fragment = file.read<Index>("/fragments/node_fragment");
+    c.eroded_node_mass = file.attr_double("/fragments", "eroded_node_mass");
+  } else {
+    c.n_nodes.assign(f, 0);
+    c.n_elements.assign(f, 0);
+  }
   // What the statistics divide by or take logarithms of must be positive and finite.
   auto positive = [&](const std::string& path, const std::vector<double>& v) {
     for (std::size_t k = 0; k < v.size(); ++k)
@@ -257,6 +315,14 @@ Catalogue read_catalogue(const h5::File& file) {
     if (c.particle_fragment[k] < 0 || static_cast<std::size_t>(c.particle_fragment[k]) >= f)
       throw InputError(where + ": dataset '/fragments/particle_fragment' row " + std::to_string(k) +
                        " names fragment " + std::to_string(c.particle_fragment[k]) + " of " + std::to_string(f));
+  if (file.exists("/fragments/n_elements") && file.exists("/mesh/node_position") &&
+      file.rows("/mesh/node_position") != c.node_fragment.size())
+    throw InputError(where + ": dataset '/fragments/node_fragment' has " + std::to_string(c.node_fragment.size()) +
+                     " rows, '/mesh/node_position' " + std::to_string(file.rows("/mesh/node_position")));
+  for (std::size_t k = 0; k < c.node_fragment.size(); ++k)
+    if (c.node_fragment[k] < -1 || c.node_fragment[k] >= static_cast<Index>(f))
+      throw InputError(where + ": dataset '/fragments/node_fragment' row " + std::to_string(k) + " names fragment " +
+                       std::to_string(c.node_fragment[k]) + " of " + std::to_string(f));
   c.min_particles = file.attr_int("/fragments", "min_particles");
   c.resolution_lc = file.attr_double("/fragments", "resolution_lc");
   c.approximate_diameters = file.attr_int("/fragments", "approximate_diameters");
@@ -268,7 +334,9 @@ void write_csv(const std::filesystem::path& path, const Model& model, const Cata
   if (!out) throw RuntimeFailure(path.string() + ": cannot open for writing");
   out.precision(10);
   out << "fragment,n_particles,mass_kg,center_x_m,center_y_m,center_z_m,velocity_x_m_s,velocity_y_m_s,"
-         "velocity_z_m_s,delta_v_m_s,lc_m,x_m,y_m,z_m,lc_mass_m,area_m2,area_to_mass_m2_kg,body,material,resolved\n";
+         "velocity_z_m_s,delta_v_m_s,lc_m,x_m,y_m,z_m,lc_mass_m,area_m2,area_to_mass_m2_kg,body,material,resolved,n_"
+         "nodes,"
+         "n_elements\n";
   auto name = [](const auto& table, std::int32_t k) {
     return k >= 0 && static_cast<std::size_t>(k) < table.size() ? table[k].name : std::to_string(k);
   };
@@ -278,7 +346,7 @@ void write_csv(const std::filesystem::path& path, const Model& model, const Cata
         << c.delta_v[f] << ',' << c.lc[f] << ',' << c.extents[f].x() << ',' << c.extents[f].y() << ','
         << c.extents[f].z() << ',' << c.lc_mass[f] << ',' << c.area[f] << ',' << c.area_to_mass[f] << ','
         << name(model.bodies, c.body[f]) << ',' << name(model.materials, c.material[f]) << ','
-        << static_cast<int>(c.resolved[f]) << '\n';
+        << static_cast<int>(c.resolved[f]) << ',' << c.n_nodes[f] << ',' << c.n_elements[f] << '\n';
   }
   if (!out) throw RuntimeFailure(path.string() + ": write failed");
 }

@@ -20,13 +20,20 @@ struct Options {
   std::int64_t min_particles = 27;
   // Resolution limit in length: this many mean particle diameters (seed paper, §4).
   double resolution_diameters = 4.0;
+  // Catalogue the FEM nodes with the particles; false where no stage has moved the mesh (the
+  // output of the DEM stage, whose FEM bodies wait for the plate stage): particles only.
+  bool mesh = true;
 };
 
 // Columnar fragment properties; fragment k is row k of every column. Fragments are ordered
-// by decreasing mass (ties by their smallest particle index), so fragment 0 is the largest.
+// by decreasing mass (ties by their smallest member, particles before nodes), so fragment 0 is
+// the largest. A fragment holds particles, FEM nodes, or both (components.hpp).
 struct Catalogue {
   std::vector<Index> particle_fragment;  // [N] fragment of each particle
+  std::vector<Index> node_fragment;      // [FEM nodes] fragment of each node, -1 when not catalogued
   std::vector<std::int64_t> n_particles;
+  std::vector<std::int64_t> n_nodes;
+  std::vector<std::int64_t> n_elements;  // intact elements
   std::vector<double> mass;            // kg
   std::vector<Vec3> center;            // centre of mass, m
   std::vector<Vec3> velocity;          // centre-of-mass velocity, m/s
@@ -38,18 +45,19 @@ struct Catalogue {
   std::vector<double> area_to_mass;    // m^2/kg
   std::vector<std::int32_t> body;      // body supplying most of the mass
   std::vector<std::int32_t> material;  // material supplying most of the mass
-  std::vector<std::uint8_t> resolved;  // n_particles >= min_particles
+  std::vector<std::uint8_t> resolved;  // n_particles >= min_particles, or an intact element
 
   std::int64_t min_particles = 0;
   double resolution_lc = 0;                // resolution_diameters × mean particle diameter, m
   std::int64_t approximate_diameters = 0;  // fragments whose X came from the direction search
+  double eroded_node_mass = 0;             // kg on nodes left without an intact element (eroded)
 
   [[nodiscard]] std::size_t size() const { return mass.size(); }
 };
 
-// Labels the fragments of the model's particles and measures them. `source` names the
-// input in error messages. InputError for particles without positive mass or with
-// non-finite position or velocity.
+// Labels the fragments of the model's particles and FEM nodes and measures them. `source`
+// names the input in error messages. InputError for particles or nodes without positive mass
+// or with non-finite position or velocity.
 Catalogue extract(const Model& model, const Options& options, const std::string& source);
 
 // The debris cloud: one mass point per particle, tagged with its fragment.
@@ -62,7 +70,7 @@ MassPoints debris_cloud(const Model& model, const Catalogue& catalogue);
 MassPoints whole_fragment_cloud(const Model& model, const Catalogue& catalogue);
 
 // /fragments: every column of the catalogue, attributes count, min_particles,
-// resolution_lc, approximate_diameters.
+// resolution_lc, approximate_diameters, eroded_node_mass.
 void write_catalogue(h5::File& file, const Catalogue& catalogue);
 // Reads and validates /fragments (rows agree; particle_fragment matches /particles).
 Catalogue read_catalogue(const h5::File& file);

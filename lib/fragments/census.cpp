@@ -20,28 +20,33 @@ Census::Census(std::vector<double> lc) : lc_(std::move(lc)), count_(lc_.size()) 
 }
 
 // The fragments are labelled and measured as shard-fragments does (components.hpp,
-// measure_shape over the members in particle order), but only those that can reach the
+// measure_shape over the members in member order), but only those that can reach the
 // smallest size are measured: L_c = (x + y + z)/3 + 2 R_mean with y, z <= x, and x (the
 // largest chord of the centres) at most the diagonal of their box, so a fragment whose
 // diagonal + 2 R_max is below the smallest size cannot count (most of a cloud's fragments
 // are one or two particles).
-void Census::sample(const Model& model) {
+void Census::sample(const Model& model, bool mesh_members) {
   const Particles& p = model.particles;
-  const std::size_t n = p.size();
-  Labels labels = label_components(n, model.bonds);
+  const Mesh& mesh = model.mesh;
+  const std::size_t n = p.size(), nodes = mesh_members ? mesh.node_count() : 0;
+  Labels labels = label_components(model, mesh_members);
   const std::size_t f_count = labels.count;
+  const auto label = [&](std::size_t v) {
+    return static_cast<std::size_t>(v < n ? labels.particle_fragment[v] : labels.node_fragment[v - n]);
+  };
+  const auto position = [&](std::size_t v) -> const Vec3& { return v < n ? p.position[v] : mesh.node_position[v - n]; };
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> mass(f_count, 0.0);
   std::vector<Vec3> lo(f_count, Vec3::Constant(inf)), hi(f_count, Vec3::Constant(-inf));
   double radius_max = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    auto f = static_cast<std::size_t>(labels.particle_fragment[k]);
-    mass[f] += p.mass[k];
-    lo[f] = lo[f].cwiseMin(p.position[k]);
-    hi[f] = hi[f].cwiseMax(p.position[k]);
-    radius_max = std::max(radius_max, p.radius[k]);
+  for (std::size_t v = 0; v < n + nodes; ++v) {
+    const std::size_t f = label(v);
+    mass[f] += v < n ? p.mass[v] : mesh.node_mass[v - n];
+    lo[f] = lo[f].cwiseMin(position(v));
+    hi[f] = hi[f].cwiseMax(position(v));
+    if (v < n) radius_max = std::max(radius_max, p.radius[v]);
   }
-  // The members of the fragments that may count, in particle order.
+  // The members of the fragments that may count, in member order.
   std::vector<std::int64_t> slot(f_count, -1);
   std::vector<std::size_t> offset{0};
   for (std::size_t f = 0; f < f_count; ++f)
@@ -49,22 +54,27 @@ void Census::sample(const Model& model) {
       slot[f] = static_cast<std::int64_t>(offset.size() - 1);
       offset.push_back(0);
     }
-  for (std::size_t k = 0; k < n; ++k)
-    if (auto s = slot[static_cast<std::size_t>(labels.particle_fragment[k])]; s >= 0) ++offset[static_cast<std::size_t>(s) + 1];
+  for (std::size_t v = 0; v < n + nodes; ++v)
+    if (auto s = slot[label(v)]; s >= 0) ++offset[static_cast<std::size_t>(s) + 1];
   std::partial_sum(offset.begin(), offset.end(), offset.begin());
   std::vector<std::size_t> members(offset.back()), cursor(offset.begin(), offset.end() - 1);
-  for (std::size_t k = 0; k < n; ++k)
-    if (auto s = slot[static_cast<std::size_t>(labels.particle_fragment[k])]; s >= 0) members[cursor[static_cast<std::size_t>(s)]++] = k;
+  for (std::size_t v = 0; v < n + nodes; ++v)
+    if (auto s = slot[label(v)]; s >= 0) members[cursor[static_cast<std::size_t>(s)]++] = v;
   std::vector<std::int64_t> counts(lc_.size(), 0);
   std::vector<Vec3> centres;
   for (std::size_t s = 0; s + 1 < offset.size(); ++s) {
     centres.clear();
     double radius_sum = 0;
+    std::size_t particles = 0;
     for (std::size_t m = offset[s]; m < offset[s + 1]; ++m) {
-      centres.push_back(p.position[members[m]]);
-      radius_sum += p.radius[members[m]];
+      const std::size_t v = members[m];
+      centres.push_back(position(v));
+      if (v < n) {
+        radius_sum += p.radius[v];
+        ++particles;
+      }
     }
-    double lc = measure_shape(centres, radius_sum / static_cast<double>(centres.size())).lc;
+    double lc = measure_shape(centres, particles > 0 ? radius_sum / static_cast<double>(particles) : 0.0).lc;
     for (std::size_t k = 0; k < lc_.size(); ++k) counts[k] += lc >= lc_[k] ? 1 : 0;
   }
   time_.push_back(model.time);

@@ -20,8 +20,9 @@ class Census {
   explicit Census(std::vector<double> lc);
 
   // One row from the model's present state: the fragments exactly as shard-fragments
-  // catalogues them (same labels, same L_c).
-  void sample(const Model& model);
+  // catalogues them (same labels, same L_c), the FEM nodes among them with `mesh` (a run that
+  // moves the mesh).
+  void sample(const Model& model, bool mesh);
 
   [[nodiscard]] bool empty() const { return lc_.empty(); }
   [[nodiscard]] std::size_t rows() const { return time_.size(); }

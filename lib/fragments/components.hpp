@@ -1,6 +1,6 @@
-// Bond-connected components of a particle set: the fragments of DESIGN.md §5.
-// A fragment is a connected component of the graph whose vertices are particles and whose
-// edges are the intact bonds; a particle without intact bonds is a fragment of its own.
+// Connected components of a model: the fragments of DESIGN.md §5. A fragment is a connected
+// component of the graph whose vertices are the particles and the FEM nodes and whose edges are
+// the intact bonds, the intact elements and the coupling ties (docs/fragments.md).
 #pragma once
 
 #include <cstdint>
@@ -25,15 +25,26 @@ class DisjointSets {
   std::vector<Index> set_size_;
 };
 
-// Fragment label of every particle (0 .. F-1) and F. Labels are numbered in order of the
-// smallest particle index in each component, so the result does not depend on the order in
-// which the bonds are stored (and therefore not on how many ranks wrote the file).
+// Fragment label of every particle and node (0 .. F-1) and F. Labels are numbered in order of
+// the smallest member, particles before nodes (particle k is member k, node n member N + n), so
+// the result does not depend on the order in which bonds or elements are stored (and therefore
+// not on how many ranks wrote the file).
 struct Labels {
   std::vector<Index> particle_fragment;  // [N]
+  std::vector<Index> node_fragment;      // [FEM nodes]
   std::size_t count = 0;                 // F
 };
 
-// Labels the components of intact bonds (broken == 0). Bond indices must be in [0, n).
-Labels label_components(std::size_t n, const Bonds& bonds);
+// The fragments of a model: particles joined by their intact bonds (broken == 0), the nodes of
+// every intact element (neither eroded nor converted into particles) joined to each other, and
+// every particle tied to the mesh (coupling: hybrid pairs, supports, virtuals) joined to its
+// node or to its element's nodes while that element is intact. A particle without intact bonds
+// or ties, or a node without an intact element, is a fragment of its own. Bond, tie and element
+// indices must be in range. Without `mesh` (a model whose mesh no stage has moved) only the
+// particles and their bonds count, and every node's label is -1.
+Labels label_components(const Model& model, bool mesh = true);
+
+// An element counts as intact: not eroded and not converted.
+[[nodiscard]] bool intact_element(const Model& model, std::size_t element);
 
 }  // namespace shard::fragments

@@ -707,4 +707,9 @@ Model read_model(const h5::File& f) {
   return model;
 }
 
+std::vector<std::string> recorded_effects(const h5::File& file) {
+  if (!file.exists("/run") || !file.has_attr("/run", "effects")) return {};
+  return file.attr_strings("/run", "effects");
+}
+
 }  // namespace shard::io

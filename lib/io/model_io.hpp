@@ -36,6 +36,10 @@ void write_model(h5::File& file, const Model& model);
 // Reads and validates a complete model: shapes agree, indices in range.
 Model read_model(const h5::File& file);
 
+// The effect names the run that wrote the file was made with (/run@effects), or empty if it
+// has none (a model no runner has stepped).
+std::vector<std::string> recorded_effects(const h5::File& file);
+
 // Opens an existing shard file and checks its header.
 h5::File open_shard_file(const std::filesystem::path& path);
 

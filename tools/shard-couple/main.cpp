@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
       log::warning(source.string() + ": no coupling interface (/coupling); FEM and DEM bodies run side by side");
     RunOptions options = cli::run_options(run, model, output, {"coupled", "shard-couple", {source}});
 
-    auto names = run.restart.empty() ? select_effects(model) : recorded_effects(file);
+    auto names = run.restart.empty() ? select_effects(model) : io::recorded_effects(file);
     if (names.empty()) names = select_effects(model);
     log::info("effects: " + cli::join(names));
     Simulation sim(model, cli::on_file(source, [&] { return create_effects(model, names); }));

@@ -1,6 +1,7 @@
 // shard-fragments: bond-connected fragments of an impact or coupled run, their NASA
 // characteristic lengths, areas and velocities, and the debris cloud for shard-plate.
 //   shard-fragments impact.h5 -o fragments.h5 [--csv fragments.csv] [--min-particles N]
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -37,14 +38,20 @@ int main(int argc, char** argv) {
     {
       auto file = io::open_shard_file(input);
       model = io::read_model(file);
+      // The mesh is catalogued where the run that wrote the input moved it (shard-couple); the
+      // DEM stage's FEM bodies wait for the plate stage.
+      const auto effects = io::recorded_effects(file);
+      options.mesh = std::find(effects.begin(), effects.end(), "fem_elastic") != effects.end();
     }
-    if (model.particles.size() == 0)
-      throw InputError(input.string() + ": missing dataset '/particles/position' (no particles to fragment)");
-    if (model.mesh.element_count() > 0) {
+    if (model.particles.size() == 0 && (!options.mesh || model.mesh.node_count() == 0))
+      throw InputError(input.string() + ": missing dataset '/particles/position' (no particles to fragment" +
+                       (model.mesh.node_count() > 0 ? ", and no run has moved its FEM mesh)" : ")"));
+    if (!options.mesh && model.mesh.element_count() > 0) {
       double mesh_mass = 0;
       for (double m : model.mesh.node_mass) mesh_mass += m;
       log::info("the FEM mesh (" + std::to_string(model.mesh.element_count()) + " elements, " +
-                log::format_quantity(mesh_mass, "kg") + ") is not fragmented; only particles are catalogued");
+                log::format_quantity(mesh_mass, "kg") + ") was not moved by the run that wrote " + input.string() +
+                "; only particles are catalogued");
     }
     auto catalogue = fragments::extract(model, options, input.string());
     model.masspoints = fragments::debris_cloud(model, catalogue);
@@ -61,14 +68,23 @@ int main(int argc, char** argv) {
     if (!csv.empty()) fragments::write_csv(csv, model, catalogue);
     out.commit();
 
-    std::size_t resolved = 0;
-    for (auto r : catalogue.resolved) resolved += r;
+    std::size_t resolved = 0, pieces_with_elements = 0;
+    for (std::size_t f = 0; f < catalogue.size(); ++f) {
+      resolved += catalogue.resolved[f];
+      pieces_with_elements += catalogue.n_elements[f] > 0 ? 1 : 0;
+    }
     double total = 0;
     for (double m : catalogue.mass) total += m;
-    log::info(std::to_string(model.particles.size()) + " particles -> " + std::to_string(catalogue.size()) +
-              " fragments (" + std::to_string(resolved) + " with at least " + std::to_string(options.min_particles) +
-              " particles), " + log::format_quantity(total, "kg") + ", in " + log::format_duration(watch.seconds()) +
-              "; wrote " + output.string());
+    std::string members = std::to_string(model.particles.size()) + " particles";
+    if (model.mesh.node_count() > 0) members += " and " + std::to_string(model.mesh.node_count()) + " FEM nodes";
+    std::string mesh_pieces;
+    if (model.mesh.element_count() > 0)
+      mesh_pieces = "; " + std::to_string(pieces_with_elements) + " hold intact elements, " +
+                    log::format_quantity(catalogue.eroded_node_mass, "kg") + " on nodes of eroded elements";
+    log::info(members + " -> " + std::to_string(catalogue.size()) + " fragments (" + std::to_string(resolved) +
+              " resolved: at least " + std::to_string(options.min_particles) + " particles or an element" +
+              mesh_pieces + "), " + log::format_quantity(total, "kg") + ", in " +
+              log::format_duration(watch.seconds()) + "; wrote " + output.string());
     if (cloud.defined) {
       std::ostringstream line;
       line.precision(3);

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
       throw InputError(source.string() + ": missing dataset '/particles/position' (nothing to simulate)");
     RunOptions options = cli::run_options(run, model, output, {"impact", "shard-impact", {source}});
 
-    auto names = run.restart.empty() ? select_effects(model) : recorded_effects(file);
+    auto names = run.restart.empty() ? select_effects(model) : io::recorded_effects(file);
     if (names.empty()) names = select_effects(model);
     std::string skipped;
     std::erase_if(names, [&](const std::string& n) {

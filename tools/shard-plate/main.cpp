@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
       fem::write_damage(file, damage);
     };
 
-    auto names = restart_file ? recorded_effects(*restart_file) : std::vector<std::string>{};
+    auto names = restart_file ? io::recorded_effects(*restart_file) : std::vector<std::string>{};
     if (names.empty()) names = select_effects(model);
     log::info("effects: " + cli::join(names));
     // A restart file written by a solid carries its reference volumes and time steps; an older

@@ -349,7 +349,7 @@ RestartComparison restart_comparison(CouplingVariant variant, bool conversion, c
   r.checkpoint_time = resumed.time;
   r.stable_dt_stored = f.attr_double("/run/state", "stable_dt");
   {
-    Simulation sim(resumed, create_effects(resumed, recorded_effects(f)));
+    Simulation sim(resumed, create_effects(resumed, io::recorded_effects(f)));
     auto o = restart_options(schedule, dir / "resumed.h5", restart_t_end);
     o.checkpoint = dir / "resumed.checkpoint.h5";
     Runner runner(sim, o);

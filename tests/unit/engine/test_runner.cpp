@@ -146,7 +146,7 @@ TEST(Runner, RestartFromACheckpointIsBitIdentical) {
   Model resumed = io::read_model(f);
   EXPECT_GT(resumed.time, 0.25e-6);
   EXPECT_LT(resumed.time, 0.3e-6);
-  Simulation sim(resumed, create_effects(resumed, recorded_effects(f)));
+  Simulation sim(resumed, create_effects(resumed, io::recorded_effects(f)));
   auto o = options_for(scratch("resumed.h5"), t_end);
   o.checkpoint_every = 0.25e-6;
   Runner runner(sim, o);

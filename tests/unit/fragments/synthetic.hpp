@@ -76,6 +76,38 @@ inline std::size_t add_block(Model& m, int nx, int ny, int nz, double s, const V
   return first;
 }
 
+// Adds an FEM bar of `elements` cubes of edge h along x, its first node at `origin`: nodes
+// (i, j, k), i = 0 .. elements, j, k in {0, 1}, each with the lumped mass ρ h³ / 8 of every
+// element it belongs to. Returns the index of the first node added.
+inline std::size_t add_bar_mesh(Model& m, int elements, double h, const Vec3& origin, std::int32_t body = 0,
+                                std::int32_t material = 0) {
+  Mesh& mesh = m.mesh;
+  const std::size_t first = mesh.node_count(), first_element = mesh.element_count();
+  const double corner_mass = m.materials[material].density * h * h * h / 8;
+  auto node = [&](int i, int j, int k) {
+    return static_cast<Index>(first + static_cast<std::size_t>(4 * i + 2 * j + k));
+  };
+  mesh.resize_nodes(first + static_cast<std::size_t>(4 * (elements + 1)));
+  for (int i = 0; i <= elements; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) {
+        const auto a = static_cast<std::size_t>(node(i, j, k));
+        mesh.node_id[a] = static_cast<Index>(a);
+        mesh.node_position[a] = origin + h * Vec3(i, j, k);
+        mesh.node_velocity[a] = m.bodies[body].velocity;
+      }
+  mesh.resize_elements(first_element + static_cast<std::size_t>(elements));
+  for (int i = 0; i < elements; ++i) {
+    const std::size_t e = first_element + static_cast<std::size_t>(i);
+    mesh.hex8[e] = {node(i, 0, 0), node(i + 1, 0, 0), node(i + 1, 1, 0), node(i, 1, 0),
+                    node(i, 0, 1), node(i + 1, 0, 1), node(i + 1, 1, 1), node(i, 1, 1)};
+    for (Index a : mesh.hex8[e]) mesh.node_mass[static_cast<std::size_t>(a)] += corner_mass;
+    mesh.element_material[e] = material;
+    mesh.element_body[e] = body;
+  }
+  return first;
+}
+
 // Breaks every bond whose particles lie on opposite sides of the plane n·x = d.
 inline void cut(Model& m, const Vec3& n, double d) {
   for (std::size_t b = 0; b < m.bonds.size(); ++b) {

@@ -27,13 +27,13 @@ TEST(Census, CountsFragmentsAtEachSizeAsTheRodBreaks) {
   add_block(m, 10, 1, 1, s, Vec3::Zero());
   const double cell = aluminium_density * s * s * s;
   Census census({0.9 * s, 2 * s, 3 * s, 5 * s});
-  census.sample(m);
+  census.sample(m, true);
   m.time = 1e-6;
   cut(m, Vec3::UnitX(), 4.5 * s);
-  census.sample(m);
+  census.sample(m, true);
   m.time = 2e-6;
   for (auto& b : m.bonds.broken) b = 1;
-  census.sample(m);
+  census.sample(m, true);
 
   ASSERT_EQ(census.rows(), 3u);
   EXPECT_EQ(census.time(), (std::vector<double>{0, 1e-6, 2e-6}));
@@ -54,7 +54,7 @@ TEST(Census, RoundTripsThroughTheFileAndNamesItsColumnsInMillimetres) {
   Model m = empty_model();
   add_block(m, 4, 1, 1, s, Vec3::Zero());
   Census census({2e-3, 0.5e-2});
-  census.sample(m);
+  census.sample(m, true);
   EXPECT_EQ(Census::column(2e-3), "n_lc_ge_2mm");
   EXPECT_EQ(Census::column(0.5e-2), "n_lc_ge_5mm");
   EXPECT_EQ(Census::column(2.5e-4), "n_lc_ge_0.25mm");
@@ -83,7 +83,7 @@ TEST(Census, CountsAsTheCatalogueDoes) {
   for (auto& b : m.bonds.broken) b = breaks(rng) ? 1 : 0;
   const std::vector<double> sizes{1.5 * s, 2 * s, 3 * s, 4 * s};
   Census census(sizes);
-  census.sample(m);
+  census.sample(m, true);
   Catalogue c = extract(m, Options{}, "the block");
   ASSERT_GT(c.size(), 100u);
   for (std::size_t k = 0; k < sizes.size(); ++k)
@@ -92,6 +92,24 @@ TEST(Census, CountsAsTheCatalogueDoes) {
   EXPECT_GT(census.count()[0][0], 0);
   EXPECT_EQ(census.fragments()[0], static_cast<std::int64_t>(c.size()));
   EXPECT_EQ(census.largest_mass()[0], c.mass.front());
+
+  // With an FEM bar torn in two beside it, both pieces count as the catalogue counts them; a
+  // run that does not move the mesh leaves it out of both.
+  add_bar_mesh(m, 7, 2 * s, Vec3(0, 0, -4 * s));
+  m.mesh.eroded[3] = 1;
+  for (bool mesh : {true, false}) {
+    Census with(sizes);
+    with.sample(m, mesh);
+    Options options;
+    options.mesh = mesh;
+    Catalogue d = extract(m, options, "the block and the bar");
+    ASSERT_EQ(d.size(), c.size() + (mesh ? 2u : 0u));
+    for (std::size_t k = 0; k < sizes.size(); ++k)
+      EXPECT_EQ(with.count()[k][0], std::count_if(d.lc.begin(), d.lc.end(), [&](double l) { return l >= sizes[k]; }))
+          << "L_c >= " << sizes[k] << (mesh ? " with" : " without") << " the mesh";
+    EXPECT_EQ(with.count()[3][0], census.count()[3][0] + (mesh ? 2 : 0));  // the bar's pieces: L_c > 4 s
+    EXPECT_EQ(with.largest_mass()[0], d.mass.front());
+  }
 }
 
 TEST(Census, RefusesSizesThatAreNotIncreasing) {

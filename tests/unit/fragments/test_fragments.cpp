@@ -256,6 +256,100 @@ TEST(Fragments, LabelsDoNotDependOnBondOrder) {
   EXPECT_EQ(other.lc, reference.lc);
 }
 
+TEST(FemFragments, BarTornInTwoGivesTwoPiecesWithTheMassOfTheirNodes) {
+  // Five 1 mm elements along x, the middle one eroded: two pieces of two elements each. The
+  // eroded element's mass stays on its nodes (fem/erosion.hpp), so each piece carries its two
+  // elements and half of the eroded one, 2.5 rho h^3, with its centre at (0 + 2 h 2 + 2 h 2)/5 =
+  // 1.2 h from its free end (node planes weighted 1, 2, 2).
+  const double h = 1e-3, rho = aluminium_density, element = rho * h * h * h;
+  Model m = empty_model();
+  add_bar_mesh(m, 5, h, Vec3::Zero());
+  m.mesh.eroded[2] = 1;
+  const Vec3 v_left(-200, 0, 10), v_right(300, 5, 0);
+  for (std::size_t k = 0; k < m.mesh.node_count(); ++k)
+    m.mesh.node_velocity[k] = m.mesh.node_position[k].x() < 2.5 * h ? v_left : v_right;
+  auto c = extract(m);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.eroded_node_mass, 0.0);
+  // The NASA extents of a 2h x h x h box from its corners by brute force (synthetic.hpp), balls of radius 0.
+  const Vec3 extents = nasa_extents_of_corners(box_corners(Vec3(2 * h, h, h)));
+  for (std::size_t f = 0; f < 2; ++f) {
+    const bool left = c.center[f].x() < 2.5 * h;
+    EXPECT_EQ(c.n_particles[f], 0);
+    EXPECT_EQ(c.n_nodes[f], 12);
+    EXPECT_EQ(c.n_elements[f], 2);
+    EXPECT_TRUE(c.resolved[f]);
+    EXPECT_NEAR(c.mass[f], 2.5 * element, roundoff * element);
+    EXPECT_NEAR(c.center[f].x(), left ? 1.2 * h : 3.8 * h, roundoff * h);
+    EXPECT_NEAR((c.velocity[f] - (left ? v_left : v_right)).norm(), 0, roundoff * 300);
+    // The directions are searched (1e-4 rad steps): Y and Z to 1e-7 relative.
+    EXPECT_NEAR(c.extents[f].x(), extents.x(), 1e-7 * h);
+    EXPECT_NEAR(c.extents[f].y(), extents.y(), 1e-7 * h);
+    EXPECT_NEAR(c.extents[f].z(), extents.z(), 1e-7 * h);
+    EXPECT_EQ(c.body[f], 0);
+  }
+  for (std::size_t k = 0; k < m.mesh.node_count(); ++k)
+    EXPECT_EQ(c.center[static_cast<std::size_t>(c.node_fragment[k])].x() < 2.5 * h,
+              m.mesh.node_position[k].x() < 2.5 * h);
+
+  // With the first element eroded too, its four end nodes are left without an element: each a
+  // piece of its own, unresolved, their mass reported as eroded; the total is conserved.
+  m.mesh.eroded[0] = 1;
+  auto d = extract(m);
+  ASSERT_EQ(d.size(), 6u);
+  EXPECT_NEAR(d.eroded_node_mass, 4 * element / 8, roundoff * element);
+  double total = 0;
+  std::size_t free_nodes = 0;
+  for (std::size_t f = 0; f < d.size(); ++f) {
+    total += d.mass[f];
+    if (d.n_elements[f] == 0) {
+      ++free_nodes;
+      EXPECT_FALSE(d.resolved[f]);
+      EXPECT_EQ(d.n_nodes[f], 1);
+    }
+  }
+  EXPECT_EQ(free_nodes, 4u);
+  EXPECT_NEAR(total, 5 * element, roundoff * element);
+  EXPECT_NEAR(d.mass[0], 2.5 * element, roundoff * element);  // the intact right piece comes first
+  EXPECT_NEAR(d.mass[1], 2.0 * element, roundoff * element);  // element 1 and the halves of 0 and 2 on its nodes
+}
+
+TEST(FemFragments, ParticlesTiedToTheMeshJoinItsPiece) {
+  // A DEM block beside an FEM bar: two pieces, until one of the block's particles is tied to a
+  // node of the bar (a variant (a) hybrid pair), which makes them one; tied to an eroded
+  // element's only nodes (a virtual), it holds nothing.
+  const double h = 1e-3;
+  Model m = empty_model(2);
+  add_bar_mesh(m, 2, h, Vec3::Zero(), 0);
+  add_block(m, 2, 2, 2, s, Vec3(3 * h, 0, 0), 1);
+  EXPECT_EQ(extract(m).size(), 2u);
+  m.coupling.hybrid_particle.push_back(0);
+  m.coupling.hybrid_node.push_back(8);  // a node of the bar's end face x = 2h
+  m.coupling.hybrid_interface.push_back(0);
+  auto c = extract(m);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_EQ(c.n_particles[0], 8);
+  EXPECT_EQ(c.n_nodes[0], 12);
+  EXPECT_EQ(c.n_elements[0], 2);
+  double mass = 0;
+  for (double x : m.mesh.node_mass) mass += x;
+  for (double x : m.particles.mass) mass += x;
+  EXPECT_NEAR(c.mass[0], mass, roundoff * mass);
+  EXPECT_EQ(c.body[0], 1);  // the block's 8 mm^3 outweighs the bar's 2 mm^3
+  m.coupling.hybrid_particle.clear();
+  m.coupling.hybrid_node.clear();
+  m.coupling.hybrid_interface.clear();
+  m.coupling.virtuals.particle.push_back(3);
+  m.coupling.virtuals.element.push_back(1);
+  m.coupling.virtuals.xi.push_back({0, 0, 0});
+  m.coupling.virtuals.interface.push_back(0);
+  EXPECT_EQ(extract(m).size(), 1u);
+  // The tie's element eroded: the block comes apart from what is left of the bar (element 0),
+  // and the four nodes only element 1 held are free: 6 pieces.
+  m.mesh.eroded[1] = 1;
+  EXPECT_EQ(extract(m).size(), 6u);
+}
+
 TEST(Shape, MassBasedCharacteristicLengthInvertsTheNasaDensity) {
   // A sphere of diameter L_c and density 92.937 L_c^-0.74 kg/m³ (the NASA size–density
   // relation) has mass π/6 · 92.937 · L_c^2.26; lc_from_mass must return L_c.

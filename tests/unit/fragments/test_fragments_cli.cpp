@@ -2,9 +2,11 @@
 // truncated, wrong-version and incomplete files exit 2 naming the file and the dataset.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numeric>
 #include <sstream>
 
 #include "io/model_io.hpp"
@@ -44,11 +46,17 @@ Model sample_model() {
   return m;
 }
 
-void write_file(const fs::path& path, const Model& m, std::int64_t version = io::format_version) {
+// `effects`: the /run@effects of the run that wrote the file (none: a model no runner stepped).
+void write_file(const fs::path& path, const Model& m, std::int64_t version = io::format_version,
+                const std::vector<std::string>& effects = {}) {
   auto f = h5::File::create(path);
   io::write_header(f, {"impact", "test", {}}, m.scene_text);
   if (version != io::format_version) f.set_attr("/", "format_version", version);
   io::write_model(f, m);
+  if (!effects.empty()) {
+    if (!f.exists("/run")) f.create_group("/run");
+    f.set_attr("/run", "effects", effects);
+  }
 }
 
 }  // namespace
@@ -78,6 +86,37 @@ TEST(FragmentsCli, WritesCompleteOutputWithCatalogueAndDebris) {
   int lines = 0;
   while (std::getline(table, line)) ++lines;
   EXPECT_EQ(lines, 3);  // header + 2 fragments
+}
+
+TEST(FragmentsCli, CataloguesTheMeshWhereTheRunMovedIt) {
+  // The block of two 48-particle halves beside an FEM bar of five elements whose middle one
+  // eroded. Written by a run without FEM effects (the DEM stage, whose FEM bodies wait for the
+  // plate stage), the mesh is left out: two fragments, every node labelled -1. Written by one
+  // that moved the mesh (its /run@effects hold fem_elastic), the bar's two pieces join them.
+  Model m = sample_model();
+  add_bar_mesh(m, 5, 1e-3, Vec3(0, 0, -3e-3));
+  m.mesh.eroded[2] = 1;
+  for (bool moved : {false, true}) {
+    auto in = scratch(moved ? "couple.h5" : "impact.h5"), out = scratch("fragments.h5");
+    fs::remove(out);
+    write_file(in, m, io::format_version,
+               moved ? std::vector<std::string>{"fem_elastic", "bonds"} : std::vector<std::string>{"bonds"});
+    auto run = run_tool(in.string() + " -o " + out.string());
+    ASSERT_EQ(run.code, 0) << run.stderr_text;
+    EXPECT_EQ(run.stderr_text.find("was not moved") != std::string::npos, !moved) << run.stderr_text;
+    auto f = io::open_shard_file(out);
+    auto nodes = f.read<Index>("/fragments/node_fragment");
+    ASSERT_EQ(nodes.size(), 24u);
+    if (!moved) {
+      EXPECT_EQ(f.attr_int("/fragments", "count"), 2);
+      EXPECT_TRUE(std::all_of(nodes.begin(), nodes.end(), [](Index k) { return k == -1; }));
+    } else {
+      EXPECT_EQ(f.attr_int("/fragments", "count"), 4);
+      auto elements = f.read<std::int64_t>("/fragments/n_elements");
+      EXPECT_EQ(std::accumulate(elements.begin(), elements.end(), std::int64_t{0}), 4);
+      EXPECT_TRUE(std::all_of(nodes.begin(), nodes.end(), [](Index k) { return k >= 0; }));
+    }
+  }
 }
 
 TEST(FragmentsCli, VersionAndUsage) {
