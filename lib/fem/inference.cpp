@@ -19,21 +19,13 @@ bool has_masspoints(const Model& model) {
   return false;
 }
 
-bool has_free_dem_particles(const Model& model) {
-  const auto free = free_dem_bodies(model);
+bool has_dem_particles(const Model& model) {
   for (auto b : model.particles.body)
-    if (free[static_cast<std::size_t>(b)]) return true;
+    if (model.bodies[static_cast<std::size_t>(b)].method == Method::dem) return true;
   return false;
 }
 
 }  // namespace
-
-std::vector<bool> free_dem_bodies(const Model& model) {
-  std::vector<bool> free(model.bodies.size());
-  for (std::size_t b = 0; b < model.bodies.size(); ++b) free[b] = model.bodies[b].method == Method::dem;
-  for (const auto& interface : model.coupling.interfaces) free[static_cast<std::size_t>(interface.dem_body)] = false;
-  return free;
-}
 
 bool needs_fem(const Model& model) {
   for (auto eroded : model.mesh.eroded)
@@ -64,7 +56,7 @@ bool needs_erosion(const Model& model) {
 }
 
 bool needs_masspoint_contact(const Model& model) {
-  return needs_fem(model) && (has_masspoints(model) || has_free_dem_particles(model));
+  return needs_fem(model) && (has_masspoints(model) || has_dem_particles(model));
 }
 
 }  // namespace shard::fem

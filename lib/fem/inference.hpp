@@ -21,10 +21,8 @@ bool needs_eos(const Model& model);                // an element material with M
 bool needs_artificial_viscosity(const Model& model);
 // An element material has an erosion strain, or debris can crush elements.
 bool needs_erosion(const Model& model);
-// Per body: a DEM body that no coupling interface ties to the FEM (a projectile, debris); its
-// particles meet the exterior FEM faces through `masspoint_contact`, as mass points do.
-std::vector<bool> free_dem_bodies(const Model& model);
-// A mesh, and particles of a masspoints body or of a free DEM body.
+// A mesh, and particles of a masspoints body or of a DEM body (every DEM particle not tied to
+// the mesh meets the exterior FEM faces through `masspoint_contact`, as mass points do).
 bool needs_masspoint_contact(const Model& model);
 
 }  // namespace shard::fem

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "fem/hex8.hpp"
 #include "fem/inference.hpp"
@@ -79,22 +80,40 @@ MasspointContact::MasspointContact(Model& model)
     : solid_(attach_solid(model)), damping_ratio_(model.run.masspoint_damping) {
   for (const auto& m : model.materials)
     point_impedance_.push_back(m.youngs_modulus > 0 && m.density > 0 ? std::sqrt(m.density * m.bulk_modulus()) : 0.0);
-  const auto& p = model.particles;
-  const auto free_dem = free_dem_bodies(model);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const auto b = static_cast<std::size_t>(p.body[i]);
-    if (model.bodies[b].method == Method::masspoints || free_dem[b]) points_.push_back(i);
-  }
+  for (const auto& interface : model.coupling.interfaces) coupled_.push_back({interface.dem_body, interface.fem_body});
+  std::sort(coupled_.begin(), coupled_.end());
+  select_points(model);
   mesh_lo_ = Vec3::Constant(std::numeric_limits<double>::infinity());
   mesh_hi_ = -mesh_lo_;
   for (const Vec3& x : model.mesh.node_position) {
     mesh_lo_ = mesh_lo_.cwiseMin(x);
     mesh_hi_ = mesh_hi_.cwiseMax(x);
   }
-  node_seen_.assign(model.mesh.node_count(), -1);
-  point_seen_.assign(p.size(), -1);
   build_face_table(model);
   rebuild_surface(model);
+}
+
+void MasspointContact::select_points(const Model& model) {
+  const auto& p = model.particles;
+  const auto& c = model.coupling;
+  std::vector<std::uint8_t> tied(p.size(), 0);
+  for (Index i : c.hybrid_particle) tied[static_cast<std::size_t>(i)] = 1;
+  for (const SlavedParticles* slaved : {&c.support, &c.virtuals})
+    for (Index i : slaved->particle) tied[static_cast<std::size_t>(i)] = 1;
+  points_.clear();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Method method = model.bodies[static_cast<std::size_t>(p.body[i])].method;
+    if (method == Method::masspoints || (method == Method::dem && !tied[i])) points_.push_back(i);
+  }
+  node_seen_.assign(model.mesh.node_count(), -1);
+  point_seen_.assign(p.size(), -1);
+  selected_particles_ = p.size();
+  selected_revision_ = c.revision;
+}
+
+bool MasspointContact::blocked(const Model& model, std::size_t point, std::size_t element) const {
+  const std::array<std::int32_t, 2> key{model.particles.body[point], model.mesh.element_body[element]};
+  return std::binary_search(coupled_.begin(), coupled_.end(), key);
 }
 
 void MasspointContact::build_face_table(const Model& model) {
@@ -147,6 +166,12 @@ void MasspointContact::rebuild_surface(const Model& model) {
 }
 
 void MasspointContact::add_forces(Model& model) {
+  // Particles appended, ties changed, elements converted (conversion marks them eroded without
+  // the solid): the points, the bonds next to the ties and the surface again.
+  if (model.particles.size() != selected_particles_ || model.coupling.revision != selected_revision_) {
+    select_points(model);
+    rebuild_surface(model);
+  }
   if (surface_version_ != solid_->topology_version) rebuild_surface(model);
   std::swap(previous_pushes_, pushes_);
   std::swap(previous_pair_dashpots_, pair_dashpots_);
@@ -410,7 +435,7 @@ void MasspointContact::find_contacts(Model& model) {
           best_normal = (over || !(dist > 0)) ? n : Vec3(gap / dist);
         }
       }
-      if (best_tri < 0) continue;
+      if (best_tri < 0 || blocked(model, i, face.element)) continue;
       const std::array<std::int64_t, 2> key{static_cast<std::int64_t>(i), static_cast<std::int64_t>(face.slot)};
       auto it = std::lower_bound(previous_pair.begin(), previous_pair.end(), key);
       const bool known = it != previous_pair.end() && *it == key;
@@ -526,6 +551,7 @@ double MasspointContact::stable_dt(const Model& model) const {
     grid.for_each_near(x, [&](std::int32_t k) {
       if (in_contact) return;
       const auto face = static_cast<std::size_t>(k);
+      if (blocked(model, i, faces_[face].element)) return;
       const double reach = p.radius[i] + 2.0 * speed * mesh.reference_dt[faces_[face].element] + face_extent_[face];
       if ((face_centroid_[face] - x).squaredNorm() > reach * reach) return;
       reaches = true;

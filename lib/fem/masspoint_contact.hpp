@@ -1,6 +1,13 @@
 // Effect `masspoint_contact`: penalty contact between mass points (the particles of a
-// `masspoints` body and of a DEM body that no coupling interface ties to the FEM, spheres of
-// their radius) and the exterior faces of the FEM mesh.
+// `masspoints` body and every DEM particle not tied to the mesh, spheres of their radius) and
+// the exterior faces of the FEM mesh.
+//
+// The particles of a DEM body that a coupling interface ties to an FEM body do not meet that
+// FEM body's faces: the two are one material, joined at the interface and through the
+// conversions that move it (a converted element's particles start against the faces of its
+// live neighbours). They meet every other FEM body as any point does, so a piece that breaks
+// off a coupled part hits the rest of the structure. (Which of its own FEM body's faces a
+// broken-off piece could meet without meeting the interface is not decided: it passes them.)
 //
 // The exterior surface is the set of faces of non-eroded elements that no other non-eroded
 // element shares; it is rebuilt whenever an element erodes, so debris reaches the faces that
@@ -68,8 +75,9 @@ class MasspointContact : public Effect {
   // min of the penalty bound over the points in contact (each point's and each of its nodes'
   // row of the contact stiffness and damping, see find_contacts), the bound of the pair each
   // point about to touch a face would make, and the kinematic bound: a mass point that could reach a
-  // face within two of that face's element time steps (the reference L0 / c0) moves at most a
-  // quarter of its radius per step, so no face is stepped over.
+  // face within two of that face's element time steps (the reference L0 / c0) at its speed
+  // relative to the face moves at most a quarter of its radius per step relative to it, so no
+  // face is stepped over.
   [[nodiscard]] double stable_dt(const Model& model) const override;
   // Books the released penalty energy of the step (see above). When elements eroded in the
   // step (the effect `erosion` runs before this one), the surface is rebuilt and the contact
@@ -96,11 +104,18 @@ class MasspointContact : public Effect {
   void rebuild_surface(const Model& model);
   // The sphere-face penetrations at the current positions: forces, pair_energy_, contacts_, pushes_.
   void find_contacts(Model& model);
+  // points_, for the present particles and coupling ties.
+  void select_points(const Model& model);
+  // The point's body and the element's body are coupled (see above).
+  [[nodiscard]] bool blocked(const Model& model, std::size_t point, std::size_t element) const;
   // The step's released energy (see above), exact, and its impact heat into the elements.
   void book_released(Model& model, double dt);
 
   std::shared_ptr<Solid> solid_;
   std::vector<std::size_t> points_;  // particle indices of the mass points
+  std::size_t selected_particles_ = 0;                // particles when points_ was selected
+  std::int64_t selected_revision_ = -1;               // Coupling::revision then
+  std::vector<std::array<std::int32_t, 2>> coupled_;  // sorted (DEM body, FEM body) of the interfaces
   std::vector<Face> faces_;               // the exterior surface
   std::vector<std::uint32_t> face_slot_;  // element * 6 + local face, grouped by shared face
   std::vector<std::uint32_t> group_start_;
