@@ -13,20 +13,38 @@
 namespace shard::fragments {
 namespace {
 
-// Every member needs a positive mass and a finite position and velocity: the columns
-// `prefix` + mass, position, velocity of one kind of member ("/particles/", "/mesh/node_").
-void check_members(const std::string& source, const std::string& prefix, const std::string& kind,
-                   const std::vector<double>& mass, const std::vector<Vec3>& position,
-                   const std::vector<Vec3>& velocity) {
-  for (std::size_t k = 0; k < mass.size(); ++k) {
-    if (!(mass[k] > 0) || !std::isfinite(mass[k]))
-      throw InputError(source + ": dataset '" + prefix + "mass' row " + std::to_string(k) + " is " +
-                       std::to_string(mass[k]) + "; every " + kind + " needs a positive mass");
+// Finite positions and velocities of one kind of member: the columns `prefix` + position,
+// velocity ("/particles/", "/mesh/node_").
+void check_motion(const std::string& source, const std::string& prefix, const std::vector<Vec3>& position,
+                  const std::vector<Vec3>& velocity) {
+  for (std::size_t k = 0; k < position.size(); ++k) {
     if (!position[k].allFinite())
       throw InputError(source + ": dataset '" + prefix + "position' row " + std::to_string(k) + " is not finite");
     if (!velocity[k].allFinite())
       throw InputError(source + ": dataset '" + prefix + "velocity' row " + std::to_string(k) + " is not finite");
   }
+}
+
+// Every particle needs a positive mass and a radius >= 0.
+void check_particles(const std::string& source, const Particles& p) {
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (!(p.mass[k] > 0) || !std::isfinite(p.mass[k]))
+      throw InputError(source + ": dataset '/particles/mass' row " + std::to_string(k) + " is " +
+                       std::to_string(p.mass[k]) + "; every particle needs a positive mass");
+    if (!(p.radius[k] >= 0))
+      throw InputError(source + ": dataset '/particles/radius' row " + std::to_string(k) + " is negative");
+  }
+  check_motion(source, "/particles/", p.position, p.velocity);
+}
+
+// A node's mass may be zero (moved to particles by a hybrid pair or a conversion), never
+// negative.
+void check_nodes(const std::string& source, const Mesh& mesh) {
+  for (std::size_t k = 0; k < mesh.node_count(); ++k)
+    if (!(mesh.node_mass[k] >= 0) || !std::isfinite(mesh.node_mass[k]))
+      throw InputError(source + ": dataset '/mesh/node_mass' row " + std::to_string(k) + " is " +
+                       std::to_string(mesh.node_mass[k]) + "; a node's mass must be finite and not negative");
+  check_motion(source, "/mesh/node_", mesh.node_position, mesh.node_velocity);
 }
 
 // Index of the largest entry (first on ties) among `touched` slots of `weight`.
@@ -50,25 +68,24 @@ Catalogue extract(const Model& model, const Options& options, const std::string&
   const Particles& p = model.particles;
   const Mesh& mesh = model.mesh;
   const std::size_t n = p.size(), nodes = options.mesh ? mesh.node_count() : 0;
-  check_members(source, "/particles/", "particle", p.mass, p.position, p.velocity);
-  for (std::size_t k = 0; k < n; ++k)
-    if (!(p.radius[k] >= 0))
-      throw InputError(source + ": dataset '/particles/radius' row " + std::to_string(k) + " is negative");
-  if (options.mesh)
-    check_members(source, "/mesh/node_", "node", mesh.node_mass, mesh.node_position, mesh.node_velocity);
+  check_particles(source, p);
+  if (options.mesh) check_nodes(source, mesh);
   Activity activity("cataloguing the fragments of " + source);
   Labels labels = label_components(model, options.mesh);
   const std::size_t f_count = labels.count;
   const auto label = [&](std::size_t v) { return v < n ? labels.particle_fragment[v] : labels.node_fragment[v - n]; };
 
-  // Members of each fragment in CSR form (counting sort: linear), particles k and nodes n + k.
+  // Members of each fragment in CSR form (counting sort: linear), particles k and nodes n + k;
+  // nodes labelled -1 belong to none.
   std::vector<std::size_t> offset(f_count + 1, 0);
-  for (std::size_t v = 0; v < n + nodes; ++v) ++offset[static_cast<std::size_t>(label(v)) + 1];
+  for (std::size_t v = 0; v < n + nodes; ++v)
+    if (label(v) >= 0) ++offset[static_cast<std::size_t>(label(v)) + 1];
   std::partial_sum(offset.begin(), offset.end(), offset.begin());
-  std::vector<std::size_t> members(n + nodes);
+  std::vector<std::size_t> members(offset.back());
   {
     std::vector<std::size_t> cursor(offset.begin(), offset.end() - 1);
-    for (std::size_t v = 0; v < n + nodes; ++v) members[cursor[static_cast<std::size_t>(label(v))]++] = v;
+    for (std::size_t v = 0; v < n + nodes; ++v)
+      if (label(v) >= 0) members[cursor[static_cast<std::size_t>(label(v))]++] = v;
   }
   // A node's body and material: those of the first intact element using it, else of the first
   // element using it.
@@ -100,7 +117,8 @@ Catalogue extract(const Model& model, const Options& options, const std::string&
   c.material.resize(f_count);
   c.resolved.resize(f_count);
   for (std::size_t e = 0; e < elements; ++e)
-    if (intact_element(model, e)) ++c.n_elements[static_cast<std::size_t>(labels.node_fragment[mesh.hex8[e][0]])];
+    if (const Index f = labels.node_fragment[mesh.hex8[e][0]]; intact_element(model, e) && f >= 0)
+      ++c.n_elements[static_cast<std::size_t>(f)];
 
   std::vector<double> body_mass(std::max<std::size_t>(model.bodies.size(), 1), 0.0);
   std::vector<double> material_mass(std::max<std::size_t>(model.materials.size(), 1), 0.0);
@@ -175,7 +193,8 @@ Catalogue extract(const Model& model, const Options& options, const std::string&
   c.particle_fragment.resize(n);
   for (std::size_t k = 0; k < n; ++k) c.particle_fragment[k] = new_label[labels.particle_fragment[k]];
   c.node_fragment.assign(mesh.node_count(), -1);
-  for (std::size_t k = 0; k < nodes; ++k) c.node_fragment[k] = new_label[labels.node_fragment[k]];
+  for (std::size_t k = 0; k < nodes; ++k)
+    if (labels.node_fragment[k] >= 0) c.node_fragment[k] = new_label[labels.node_fragment[k]];
   c.n_particles = permute(c.n_particles, order);
   c.n_nodes = permute(c.n_nodes, order);
   c.n_elements = permute(c.n_elements, order);

@@ -31,16 +31,15 @@ void Census::sample(const Model& model, bool mesh_members) {
   const std::size_t n = p.size(), nodes = mesh_members ? mesh.node_count() : 0;
   Labels labels = label_components(model, mesh_members);
   const std::size_t f_count = labels.count;
-  const auto label = [&](std::size_t v) {
-    return static_cast<std::size_t>(v < n ? labels.particle_fragment[v] : labels.node_fragment[v - n]);
-  };
+  const auto label = [&](std::size_t v) { return v < n ? labels.particle_fragment[v] : labels.node_fragment[v - n]; };
   const auto position = [&](std::size_t v) -> const Vec3& { return v < n ? p.position[v] : mesh.node_position[v - n]; };
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> mass(f_count, 0.0);
   std::vector<Vec3> lo(f_count, Vec3::Constant(inf)), hi(f_count, Vec3::Constant(-inf));
   double radius_max = 0;
   for (std::size_t v = 0; v < n + nodes; ++v) {
-    const std::size_t f = label(v);
+    if (label(v) < 0) continue;
+    const auto f = static_cast<std::size_t>(label(v));
     mass[f] += v < n ? p.mass[v] : mesh.node_mass[v - n];
     lo[f] = lo[f].cwiseMin(position(v));
     hi[f] = hi[f].cwiseMax(position(v));
@@ -55,11 +54,13 @@ void Census::sample(const Model& model, bool mesh_members) {
       offset.push_back(0);
     }
   for (std::size_t v = 0; v < n + nodes; ++v)
-    if (auto s = slot[label(v)]; s >= 0) ++offset[static_cast<std::size_t>(s) + 1];
+    if (label(v) >= 0)
+      if (auto s = slot[static_cast<std::size_t>(label(v))]; s >= 0) ++offset[static_cast<std::size_t>(s) + 1];
   std::partial_sum(offset.begin(), offset.end(), offset.begin());
   std::vector<std::size_t> members(offset.back()), cursor(offset.begin(), offset.end() - 1);
   for (std::size_t v = 0; v < n + nodes; ++v)
-    if (auto s = slot[label(v)]; s >= 0) members[cursor[static_cast<std::size_t>(s)]++] = v;
+    if (label(v) >= 0)
+      if (auto s = slot[static_cast<std::size_t>(label(v))]; s >= 0) members[cursor[static_cast<std::size_t>(s)]++] = v;
   std::vector<std::int64_t> counts(lc_.size(), 0);
   std::vector<Vec3> centres;
   for (std::size_t s = 0; s + 1 < offset.size(); ++s) {

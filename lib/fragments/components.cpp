@@ -52,16 +52,22 @@ Labels label_components(const Model& model, bool mesh_members) {
       if (intact_element(model, e)) sets.unite(slaved->particle[k], node(mesh.hex8[e][0]));
     }
 
-  // One pass in member order numbers the roots as they are first met.
+  // One pass in member order numbers the roots as they are first met; a node without mass (its
+  // mass moved to particles by a hybrid pair or a conversion) joins its component's label but
+  // starts none: a component of such nodes alone is no fragment (label -1).
   Labels labels;
   labels.particle_fragment.assign(n, -1);
   labels.node_fragment.assign(model.mesh.node_count(), -1);
   std::vector<Index> root_label(n + nodes, -1);
+  const auto massless = [&](std::size_t v) { return v >= n && !(mesh.node_mass[v - n] > 0); };
   for (std::size_t v = 0; v < n + nodes; ++v) {
+    if (massless(v)) continue;
     Index root = sets.find(static_cast<Index>(v));
     if (root_label[root] < 0) root_label[root] = static_cast<Index>(labels.count++);
     (v < n ? labels.particle_fragment[v] : labels.node_fragment[v - n]) = root_label[root];
   }
+  for (std::size_t v = n; v < n + nodes; ++v)
+    if (massless(v)) labels.node_fragment[v - n] = root_label[sets.find(static_cast<Index>(v))];
   return labels;
 }
 

@@ -39,8 +39,10 @@ struct Labels {
 // every intact element (neither eroded nor converted into particles) joined to each other, and
 // every particle tied to the mesh (coupling: hybrid pairs, supports, virtuals) joined to its
 // node or to its element's nodes while that element is intact. A particle without intact bonds
-// or ties, or a node without an intact element, is a fragment of its own. Bond, tie and element
-// indices must be in range. Without `mesh` (a model whose mesh no stage has moved) only the
+// or ties, or a node without an intact element, is a fragment of its own. A node without mass
+// (its mass moved to particles by a hybrid pair or a conversion) belongs to its component's
+// fragment but makes none: alone, or with other such nodes only, it is labelled -1. Bond, tie
+// and element indices must be in range. Without `mesh` (a model whose mesh no stage has moved) only the
 // particles and their bonds count, and every node's label is -1.
 Labels label_components(const Model& model, bool mesh = true);
 

@@ -312,6 +312,14 @@ TEST(FemFragments, BarTornInTwoGivesTwoPiecesWithTheMassOfTheirNodes) {
   EXPECT_NEAR(total, 5 * element, roundoff * element);
   EXPECT_NEAR(d.mass[0], 2.5 * element, roundoff * element);  // the intact right piece comes first
   EXPECT_NEAR(d.mass[1], 2.0 * element, roundoff * element);  // element 1 and the halves of 0 and 2 on its nodes
+
+  // Nodes without mass (a conversion or a hybrid pair moved it to particles) make no fragment
+  // of their own: the four free end nodes, massless, are labelled -1 and the two pieces remain.
+  for (std::size_t k = 0; k < 4; ++k) m.mesh.node_mass[k] = 0;
+  auto e = extract(m);
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e.eroded_node_mass, 0.0);
+  for (std::size_t k = 0; k < m.mesh.node_count(); ++k) EXPECT_EQ(e.node_fragment[k] < 0, k < 4) << "node " << k;
 }
 
 TEST(FemFragments, ParticlesTiedToTheMeshJoinItsPiece) {
