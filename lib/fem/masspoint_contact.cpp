@@ -3,7 +3,6 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 #include "fem/hex8.hpp"
 #include "fem/inference.hpp"
@@ -167,7 +166,7 @@ void MasspointContact::rebuild_surface(const Model& model) {
 
 void MasspointContact::add_forces(Model& model) {
   // Particles appended, ties changed, elements converted (conversion marks them eroded without
-  // the solid): the points, the bonds next to the ties and the surface again.
+  // the solid): the points and the surface again.
   if (model.particles.size() != selected_particles_ || model.coupling.revision != selected_revision_) {
     select_points(model);
     rebuild_surface(model);
