@@ -13,6 +13,7 @@
 #include "core/mpi_context.hpp"
 #include "core/timer.hpp"
 #include "engine/decomposition.hpp"
+#include "fragments/components.hpp"
 #include "io/vtk.hpp"
 
 namespace shard {
@@ -72,7 +73,9 @@ Runner::Runner(Simulation& simulation, RunOptions options) : sim_(simulation), o
     options_.checkpoint = with_suffix(options_.output, ".checkpoint.h5");
   tracers_.resize(sim_.model().tracers.size());
   if (!options_.census_lc.empty()) census_ = fragments::Census(options_.census_lc);
-  for (const auto& effect : sim_.effects()) census_mesh_ = census_mesh_ || effect->name() == "fem_elastic";
+  std::vector<std::string> effects;
+  for (const auto& effect : sim_.effects()) effects.emplace_back(effect->name());
+  census_mesh_ = fragments::moves_mesh(effects);
 }
 
 void Runner::restore(const h5::File& file) {

@@ -1,5 +1,6 @@
 #include "fragments/components.hpp"
 
+#include <algorithm>
 #include <numeric>
 
 namespace shard::fragments {
@@ -24,6 +25,10 @@ bool DisjointSets::unite(Index a, Index b) {
   parent_[rb] = ra;
   set_size_[ra] += set_size_[rb];
   return true;
+}
+
+bool moves_mesh(const std::vector<std::string>& effects) {
+  return std::find(effects.begin(), effects.end(), "fem_elastic") != effects.end();
 }
 
 bool intact_element(const Model& model, std::size_t element) {

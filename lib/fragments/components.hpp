@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/model.hpp"
@@ -42,9 +43,13 @@ struct Labels {
 // or ties, or a node without an intact element, is a fragment of its own. A node without mass
 // (its mass moved to particles by a hybrid pair or a conversion) belongs to its component's
 // fragment but makes none: alone, or with other such nodes only, it is labelled -1. Bond, tie
-// and element indices must be in range. Without `mesh` (a model whose mesh no stage has moved) only the
-// particles and their bonds count, and every node's label is -1.
+// and element indices must be in range. Without `mesh` (a model whose mesh no stage has
+// moved, see moves_mesh) only the particles and their bonds count, and every node's label is -1.
 Labels label_components(const Model& model, bool mesh = true);
+
+// A run of these effects moves the FEM mesh (fem_elastic is among them), so its nodes are
+// members of the fragments; the DEM stage's FEM bodies wait for the plate stage and are not.
+[[nodiscard]] bool moves_mesh(const std::vector<std::string>& effects);
 
 // An element counts as intact: not eroded and not converted.
 [[nodiscard]] bool intact_element(const Model& model, std::size_t element);

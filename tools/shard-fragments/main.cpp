@@ -1,7 +1,6 @@
 // shard-fragments: bond-connected fragments of an impact or coupled run, their NASA
 // characteristic lengths, areas and velocities, and the debris cloud for shard-plate.
 //   shard-fragments impact.h5 -o fragments.h5 [--csv fragments.csv] [--min-particles N]
-#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -9,6 +8,7 @@
 #include "core/timer.hpp"
 #include "fragments/catalogue.hpp"
 #include "fragments/cloud.hpp"
+#include "fragments/components.hpp"
 #include "io/model_io.hpp"
 
 namespace fs = std::filesystem;
@@ -38,10 +38,8 @@ int main(int argc, char** argv) {
     {
       auto file = io::open_shard_file(input);
       model = io::read_model(file);
-      // The mesh is catalogued where the run that wrote the input moved it (shard-couple); the
-      // DEM stage's FEM bodies wait for the plate stage.
-      const auto effects = io::recorded_effects(file);
-      options.mesh = std::find(effects.begin(), effects.end(), "fem_elastic") != effects.end();
+      // The mesh is catalogued where the run that wrote the input moved it (shard-couple).
+      options.mesh = fragments::moves_mesh(io::recorded_effects(file));
     }
     if (model.particles.size() == 0 && (!options.mesh || model.mesh.node_count() == 0))
       throw InputError(input.string() + ": missing dataset '/particles/position' (no particles to fragment" +
