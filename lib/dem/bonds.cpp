@@ -79,7 +79,7 @@ void BondsEffect::build(const Model& model) {
     for (auto e = static_cast<std::size_t>(t.offset[i]); e < static_cast<std::size_t>(t.offset[i + 1]); ++e) {
       auto m = static_cast<std::size_t>(t.bond[e]);
       auto j = static_cast<std::size_t>(t.partner[e]);
-      if (b.broken[m] || (half_ && j < i)) continue;
+      if (b.broken[m] || (half_ && j < i) || !(evaluates(i) || evaluates(j))) continue;
       BondType bt{b.rest_length[m], b.stiffness[m], 1.0 / mass[i] + 1.0 / std::sqrt(mass[i] * mass[j]),
                   1.0 / mass[j] + 1.0 / std::sqrt(mass[j] * mass[i]),
                   failure_ ? failure_->critical_length_squared(m) : std::numeric_limits<double>::infinity(),
@@ -233,6 +233,12 @@ void BondsEffect::add_forces(Model& model) {
     drop(static_cast<std::size_t>(bonds.i[row]), m);
     drop(static_cast<std::size_t>(bonds.j[row]), m);
   }
+}
+
+void BondsEffect::set_ledger_scope(const RankScope& scope) {
+  const bool narrower = scope.evaluated != ledger_scope().evaluated;
+  Effect::set_ledger_scope(scope);
+  if (narrower) end_.clear();  // add_forces builds again
 }
 
 double BondsEffect::pair_share(const Model& model, std::size_t i, std::size_t j) const {

@@ -46,6 +46,9 @@ class BondsEffect final : public Effect {
   // stiffens it). For a uniform chain this is the exact 2 sqrt(k/m).
   [[nodiscard]] double stable_dt(const Model& model) const override;
   void report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const override;
+  // Under MPI the adjacency keeps only the bonds of evaluated particles (a bond between two
+  // ghosts acts on nothing this rank integrates): rebuilt at the next force evaluation.
+  void set_ledger_scope(const RankScope& scope) override;
 
   [[nodiscard]] std::size_t bytes() const;
 

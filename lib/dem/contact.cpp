@@ -282,6 +282,7 @@ void ContactEffect::add_forces(Model& model) {
   Vec3* f = model.particles.force.data();
   double omega2_max = 0;
   for (std::size_t i = 0; i < n; ++i) {
+    if (!evaluates(i)) continue;  // a ghost: its lists are kept, its force is its owner's
     const Vec3 xi = x[i];
     Vec3 fi = Vec3::Zero();
     double omega2 = 0;

@@ -357,7 +357,12 @@ void Decomposition::partition() {
       throw RuntimeFailure("effect '" + std::string(e->name()) + "' changes the whole model: the decomposition needs "
                            "the global model's simulation (DecompositionOptions::global_simulation)");
   if (changes_whole_model_) sim_->defer_whole_model_changes();
-  sim_->set_ledger_scope({&owned_flag_, &owned_node_flag_, &owned_element_flag_, debris_ ? &evaluated_flag_ : nullptr});
+  if (!debris_) {
+    evaluated_flag_.assign(local_to_global_.size(), 0);
+    for (std::size_t l = 0; l < local_to_global_.size(); ++l)
+      evaluated_flag_[l] = complete[static_cast<std::size_t>(local_to_global_[l])];
+  }
+  sim_->set_ledger_scope({&owned_flag_, &owned_node_flag_, &owned_element_flag_, &evaluated_flag_});
   for (const auto& e : sim_->effects()) e->restore(terms, counters);
   sim_->set_boundary_work(boundary_work);
   // Effects whose time-step bound follows the last force evaluation see the current state;
@@ -377,9 +382,9 @@ void Decomposition::partition() {
   if (!debris_) {
     for (std::size_t l = 0; l < local_to_global_.size(); ++l)
       if (complete[static_cast<std::size_t>(local_to_global_[l])]) watched_.push_back(l);
-    for (std::size_t l : watched_) partition_position_.push_back(local_->particles.position[l]);
+    for (std::size_t l : watched_) partition_position_.push_back(local_->particles.position[l][axis_]);
   } else if (halo_ > 0) {
-    for (std::size_t l : owned_nodes_) partition_position_.push_back(local_->mesh.node_position[l]);
+    for (std::size_t l : owned_nodes_) partition_position_.push_back(local_->mesh.node_position[l][axis_]);
   }
   ++partitions_;
 }
@@ -579,11 +584,18 @@ void Decomposition::exchange_halo() {
   }
 }
 
+// Along the slab axis: every set a rank holds (slab, halo, contact window) is a range of the
+// axis coordinate over the whole cross-section, so motion across the axis leaves every
+// partner where the partition put it.
 double Decomposition::largest_displacement_squared() const {
   double d2 = 0;
+  auto moved2 = [&](const Vec3& x, std::size_t k) {
+    const double d = x[axis_] - partition_position_[k];
+    return d * d;
+  };
   if (!debris_) {
     for (std::size_t k = 0; k < watched_.size(); ++k)
-      d2 = std::max(d2, (local_->particles.position[watched_[k]] - partition_position_[k]).squaredNorm());
+      d2 = std::max(d2, moved2(local_->particles.position[watched_[k]], k));
     return d2;
   }
   if (partition_position_.empty()) return d2;
@@ -596,7 +608,7 @@ double Decomposition::largest_displacement_squared() const {
       for (Index a : lm.hex8[e]) live[static_cast<std::size_t>(a)] = 1;
   for (std::size_t k = 0; k < owned_nodes_.size(); ++k)
     if (live[owned_nodes_[k]])
-      d2 = std::max(d2, (lm.node_position[owned_nodes_[k]] - partition_position_[k]).squaredNorm());
+      d2 = std::max(d2, moved2(lm.node_position[owned_nodes_[k]], k));
   return d2;
 }
 

@@ -18,7 +18,7 @@
 // bound looks at, dem/approach_bound.hpp), and the particles of smallest and largest radius
 // (so that the bound and its cells are the global ones on every rank). Ghosts receive their owners'
 // positions and velocities after the drift and at the end of every step. When any particle
-// has moved more than half the margin since the last partition, the owned states are
+// has moved more than half the margin along the axis since the last partition, the owned states are
 // gathered on every rank and the slabs, ghosts and local effects are built again
 // (migration). Nothing here is specific to an effect: the local model is an ordinary Model
 // and its effects are built by the same factory as a serial run's.
@@ -167,7 +167,7 @@ class Decomposition {
   void migrate();          // all-gather the owned states into the global model, partition again
   void exchange_halo();
   [[nodiscard]] bool needs_migration() const;
-  [[nodiscard]] double largest_displacement_squared() const;  // owned, since the partition, m^2
+  [[nodiscard]] double largest_displacement_squared() const;  // watched, along the axis, since the partition, m^2
 
   const MpiContext& mpi_;
   Model& global_;
@@ -184,7 +184,7 @@ class Decomposition {
   std::vector<double> cut_;                   // per rank: where its slab begins on the axis
   double slab_lo_ = 0, slab_hi_ = 0;          // range of this rank's owned items on the axis
   double window_ = 0;                         // mass points within it of the slab are evaluated here
-  std::vector<std::uint8_t> evaluated_flag_;  // per local particle (mass points): evaluated here
+  std::vector<std::uint8_t> evaluated_flag_;  // per local particle: evaluated here (window; complete)
   std::vector<int> owner_;                    // per global particle
   std::vector<Index> local_to_global_;        // per local particle, ascending
   std::vector<Index> bond_to_global_;         // per local bond
@@ -201,7 +201,7 @@ class Decomposition {
   mutable bool migrate_next_ = false;          // decided by stable_dt() at step migration_known_at_
   mutable int bound_code_ = -1;                // of the last stable_dt()
   mutable std::int64_t migration_known_at_ = -1;
-  std::vector<Vec3> partition_position_;      // owned positions at the last partition
+  std::vector<double> partition_position_;    // watched items' axis coordinates at the last partition
   std::unique_ptr<Model> local_;
   std::unique_ptr<Simulation> sim_;
   std::vector<EffectTiming> past_timings_;

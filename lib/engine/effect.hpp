@@ -42,9 +42,11 @@ struct Counter {
 };
 
 // What one process of a decomposed run books in the ledger: per particle, node and element a
-// flag (1: booked); and which particles it evaluates the interactions of (the mass points near
-// its slab; the others' forces are never used there). A null pointer: everything of that kind
-// (a serial run).
+// flag (1: booked); and which particles it evaluates the interactions of, the others' forces
+// being never used there (the mass points near its slab; the owned particles of a DEM or
+// coupled model and those tied to the nodes it completes, not the ghosts). An effect may leave
+// out the work that only gives forces or time-step bounds of particles not evaluated. A null
+// pointer: everything of that kind (a serial run).
 struct RankScope {
   const std::vector<std::uint8_t>* particles = nullptr;
   const std::vector<std::uint8_t>* nodes = nullptr;
