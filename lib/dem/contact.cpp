@@ -55,6 +55,11 @@ std::size_t ContactEffect::bytes() const {
          (bonds_.offset.capacity() + bonds_.partner.capacity() + bonds_.bond.capacity()) * 4;
 }
 
+std::size_t ContactEffect::evaluated_count(std::size_t n) const {
+  const auto* flags = ledger_scope().evaluated;
+  return flags ? static_cast<std::size_t>(std::count(flags->begin(), flags->end(), std::uint8_t{1})) : n;
+}
+
 bool ContactEffect::held(const Model& model, std::size_t i, std::int32_t j) const {
   const auto& broken = model.bonds.broken;
   for (auto e = static_cast<std::size_t>(bonds_.offset[i]); e < static_cast<std::size_t>(bonds_.offset[i + 1]); ++e)
@@ -171,6 +176,7 @@ void ContactEffect::full_rebuild(const Model& model) {
   searched_at_ = x;
   moving_.assign(n, 0);
   moving_list_.clear();
+  moving_evaluated_ = 0;
   broken_seen_ = model.bonds.broken;
   ++rebuilds_;
 }
@@ -223,7 +229,9 @@ bool ContactEffect::admit_broken_pairs(const Model& model) {
 //  - a pair held by an intact bond is left out and inserted into both lists when the bond breaks.
 // Lists only ever hold a superset of the touching pairs, and forces skip pairs beyond
 // R_i + R_j, so the force sum does not depend on which particles were searched when. A full
-// rebuild starts afresh when a quarter of the particles are moving or a list is full.
+// rebuild starts afresh when a quarter of the particles are moving or a list is full; under
+// MPI a quarter of those the rank evaluates (its ghosts lie along the slab's faces, through
+// an impact as often as not, and would otherwise call for full rebuilds twice as often).
 bool ContactEffect::partial_rebuild(const Model& model, const std::vector<std::int32_t>& moved) {
   const auto& x = model.particles.position;
   if (!moving_grid_) moving_grid_ = std::make_unique<NeighbourGrid>();
@@ -265,12 +273,14 @@ void ContactEffect::add_forces(Model& model) {
         if ((p.position[i] - built_at_[i]).squaredNorm() <= quarter2) continue;
         moving_[i] = 1;
         moving_list_.push_back(static_cast<std::int32_t>(i));
+        if (evaluates(i)) ++moving_evaluated_;
         moved.push_back(static_cast<std::int32_t>(i));
       } else if ((p.position[i] - searched_at_[i]).squaredNorm() > half2) {
         moved.push_back(static_cast<std::int32_t>(i));
       }
     }
-    if (!moved.empty() && (4 * moving_list_.size() > n || !partial_rebuild(model, moved))) full_rebuild(model);
+    if (!moved.empty() && (4 * moving_evaluated_ > evaluated_count(n) || !partial_rebuild(model, moved)))
+      full_rebuild(model);
     if (!admit_broken_pairs(model)) full_rebuild(model);
   }
 

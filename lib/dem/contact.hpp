@@ -87,6 +87,9 @@ class ContactEffect final : public Effect {
   std::vector<Vec3> searched_at_;           // positions at the last search of a moving particle
   std::vector<std::uint8_t> moving_;        // displaced by more than skin/4 since the full rebuild
   std::vector<std::int32_t> moving_list_;   // those particles
+  std::size_t moving_evaluated_ = 0;        // those of them this process evaluates (Effect::evaluates)
+  // How many of the n particles this process evaluates (n in a serial run).
+  [[nodiscard]] std::size_t evaluated_count(std::size_t n) const;
   // The moving particles at their current positions, rebuilt for each partial update (made at
   // the first one); member k is particle moving_list_[k].
   std::unique_ptr<NeighbourGrid> moving_grid_;

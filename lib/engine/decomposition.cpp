@@ -587,18 +587,18 @@ void Decomposition::exchange_halo() {
 // Along the slab axis: every set a rank holds (slab, halo, contact window) is a range of the
 // axis coordinate over the whole cross-section, so motion across the axis leaves every
 // partner where the partition put it.
-double Decomposition::largest_displacement_squared() const {
-  double d2 = 0;
-  auto moved2 = [&](const Vec3& x, std::size_t k) {
+std::array<double, 2> Decomposition::largest_displacements() const {
+  double up = 0, down = 0;
+  auto add = [&](const Vec3& x, std::size_t k) {
     const double d = x[axis_] - partition_position_[k];
-    return d * d;
+    up = std::max(up, d);
+    down = std::max(down, -d);
   };
   if (!debris_) {
-    for (std::size_t k = 0; k < watched_.size(); ++k)
-      d2 = std::max(d2, moved2(local_->particles.position[watched_[k]], k));
-    return d2;
+    for (std::size_t k = 0; k < watched_.size(); ++k) add(local_->particles.position[watched_[k]], k);
+    return {up, down};
   }
-  if (partition_position_.empty()) return d2;
+  if (partition_position_.empty()) return {up, down};
   // Nodes of live elements only: a node that erosion left without elements flies off and
   // touches nothing.
   const auto& lm = local_->mesh;
@@ -607,14 +607,32 @@ double Decomposition::largest_displacement_squared() const {
     if (!lm.eroded[e])
       for (Index a : lm.hex8[e]) live[static_cast<std::size_t>(a)] = 1;
   for (std::size_t k = 0; k < owned_nodes_.size(); ++k)
-    if (live[owned_nodes_[k]])
-      d2 = std::max(d2, moved2(lm.node_position[owned_nodes_[k]], k));
-  return d2;
+    if (live[owned_nodes_[k]]) add(lm.node_position[owned_nodes_[k]], k);
+  return {up, down};
+}
+
+// A rank's particles that lie beyond its halo on the side of higher coordinates belong to
+// the ranks of higher slabs, and the other way round; so two particles of ranks s < r can
+// have closed by at most up_s + down_r, the displacements toward each other. Particles
+// migrate when some pair of ranks may have closed one margin: a particle that flies away from
+// every other rank's slab (ejecta on the outer side of an end slab) or along the slab's
+// faces never forces one. With mass points, the faces a point may touch stay local while no
+// node has moved half the margin either way.
+bool Decomposition::past_margin(const std::vector<double>& up_down) const {
+  const std::size_t ranks = up_down.size() / 2;
+  if (debris_) return *std::max_element(up_down.begin(), up_down.end()) > 0.5 * margin_;
+  double up_below = 0;  // largest up_s over the ranks s below r
+  for (std::size_t r = 1; r < ranks; ++r) {
+    up_below = std::max(up_below, up_down[2 * (r - 1)]);
+    if (up_below + up_down[2 * r + 1] > margin_) return true;
+  }
+  return false;
 }
 
 bool Decomposition::needs_migration() const {
   if (migration_known_at_ == local_->step) return migrate_next_;
-  return mpi_.max(largest_displacement_squared()) > 0.25 * margin_ * margin_;
+  const auto [up, down] = largest_displacements();
+  return past_margin(mpi_.all_gather(std::vector<double>{up, down}));
 }
 
 Decomposition::Snapshot Decomposition::pack_owned() const {
@@ -719,8 +737,8 @@ void Decomposition::migrate() {
   partition();
 }
 
-// One reduction per step: the stable step (minimum) and, negated, the largest displacement
-// since the partition (maximum), which decides the migration before the coming step.
+// One collective per step: the ranks' stable steps (the minimum is the step) and largest
+// displacements since the partition, which decide the migration before the coming step.
 double Decomposition::stable_dt() const {
   if (held_stable_dt_ > 0) {  // the step after a whole-model change, as Simulation::stable_dt
     bound_code_ = -1;
@@ -729,14 +747,21 @@ double Decomposition::stable_dt() const {
     return held_stable_dt_;
   }
   const double mine = sim_->stable_dt();
-  auto reduced = mpi_.min(std::vector<double>{mine, -largest_displacement_squared()});
-  migrate_next_ = -reduced[1] > 0.25 * margin_ * margin_;
+  const auto [up, down] = largest_displacements();
+  const auto gathered = mpi_.all_gather(std::vector<double>{mine, up, down});
+  double stable = std::numeric_limits<double>::infinity();
+  std::vector<double> up_down;
+  for (std::size_t r = 0; r < gathered.size(); r += 3) {
+    stable = std::min(stable, gathered[r]);
+    up_down.insert(up_down.end(), {gathered[r + 1], gathered[r + 2]});
+  }
+  migrate_next_ = past_margin(up_down);
   migration_known_at_ = local_->step;
   // What set the step: the lowest code among the ranks whose own bound is the step.
-  const double code = mine == reduced[0] && sim_->bound_code() >= 0 ? sim_->bound_code() : 1e9;
+  const double code = mine == stable && sim_->bound_code() >= 0 ? sim_->bound_code() : 1e9;
   const double lowest = mpi_.min(std::vector<double>{code})[0];
   bound_code_ = lowest < 1e9 ? static_cast<int>(lowest) : -1;
-  return reduced[0];
+  return stable;
 }
 
 double Decomposition::choose_dt() const { return choose_time_step(global_.run, stable_dt()); }

@@ -11,17 +11,16 @@
 // "Coupled models"). What follows describes particles.
 //
 // The model is cut into slabs with equal particle counts along the axis whose cuts have the
-// fewest particles within the halo (for a uniform block, its longest axis). Each rank advances a local model: the particles it owns plus ghost copies of every
-// particle that can act on them before the next repartition — all bond partners of owned
-// particles, every particle within 8 R_max + margin of the slab along the axis (the contact
-// reach, 2 R_max, and the cells around an owned particle that the kinematic contact time-step
-// bound looks at, dem/approach_bound.hpp), and the particles of smallest and largest radius
-// (so that the bound and its cells are the global ones on every rank). Ghosts receive their owners'
-// positions and velocities after the drift and at the end of every step. When any particle
-// has moved more than half the margin along the axis since the last partition, the owned states are
-// gathered on every rank and the slabs, ghosts and local effects are built again
-// (migration). Nothing here is specific to an effect: the local model is an ordinary Model
-// and its effects are built by the same factory as a serial run's.
+// fewest particles within the halo (for a uniform block, its longest axis). Each rank advances a local model: the
+// particles it owns plus ghost copies of every particle that can act on them before the next repartition — all bond
+// partners of owned particles, every particle within 8 R_max + margin of the slab along the axis (the contact reach, 2
+// R_max, and the cells around an owned particle that the kinematic contact time-step bound looks at,
+// dem/approach_bound.hpp), and the particles of smallest and largest radius (so that the bound and its cells are the
+// global ones on every rank). Ghosts receive their owners' positions and velocities after the drift and at the end of
+// every step. When two particles of different ranks may have closed one margin along the axis since the last partition
+// (each rank's largest displacements toward higher and lower coordinates decide it), the owned states are gathered on
+// every rank and the slabs, ghosts and local effects are built again (migration). Nothing here is specific to an
+// effect: the local model is an ordinary Model and its effects are built by the same factory as a serial run's.
 //
 // Rank independence: the local model keeps the global particle order, each owned particle
 // has all its bond and contact partners with bit-identical states, and the DEM effects sum
@@ -33,6 +32,7 @@
 // owns, so it too is the serial one bit for bit, without gathering the state.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -167,7 +167,12 @@ class Decomposition {
   void migrate();          // all-gather the owned states into the global model, partition again
   void exchange_halo();
   [[nodiscard]] bool needs_migration() const;
-  [[nodiscard]] double largest_displacement_squared() const;  // watched, along the axis, since the partition, m^2
+  // The watched items' largest displacements along the axis since the partition, toward
+  // higher and toward lower coordinates (m, >= 0).
+  [[nodiscard]] std::array<double, 2> largest_displacements() const;
+  // Whether some pair of items may have closed past the margin, from every rank's
+  // displacements (up, down), in rank order.
+  [[nodiscard]] bool past_margin(const std::vector<double>& up_down) const;
 
   const MpiContext& mpi_;
   Model& global_;

@@ -36,8 +36,10 @@ TEST(Decomposition, SameStateAsSerial) {
   ASSERT_NE(std::find(names.begin(), names.end(), "bond_failure"), names.end());
   auto factory = [&names](Model& m) { return create_effects(m, names); };
 
+  // A margin of one spacing (twice the radius), so that the 250 steps migrate on two ranks
+  // (a migration only moves where the work is done, never what it computes).
   Model distributed = model;
-  Decomposition d(*world, distributed, factory);
+  Decomposition d(*world, distributed, factory, {.margin = 0.1e-3});
   d.apply_prescribed_velocities();
   d.compute_forces();
   for (int k = 0; k < steps; ++k) d.step(d.choose_dt());
@@ -73,12 +75,16 @@ TEST(Decomposition, SameStateAsSerial) {
   EXPECT_GT(l.value("dissipated"), 0.0);
   EXPECT_GT(l.value("contacts"), 0.0);
 
-  // The case must exercise what it claims: bonds broken, particles migrated, and (on two
-  // ranks) broken bonds and touching unbonded pairs whose particles belong to different ranks.
+  // The case must exercise what it claims: bonds broken and, on two ranks, particles
+  // migrated (one rank holds every partner and never migrates), broken bonds and touching
+  // unbonded pairs whose particles belong to different ranks.
   auto broken = std::count(model.bonds.broken.begin(), model.bonds.broken.end(), std::uint8_t{1});
   EXPECT_GT(broken, 100);
+  if (world->size() < 2) {
+    EXPECT_EQ(d.partitions(), 1);
+    return;
+  }
   EXPECT_GT(d.partitions(), 1);
-  if (world->size() < 2) return;
   const auto& owner = d.owner();
   const auto& b = distributed.bonds;
   std::int64_t broken_across = 0;
