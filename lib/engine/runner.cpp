@@ -662,7 +662,9 @@ RunSummary Runner::run() {
   summary.dt_min = summary.steps > 0 ? dt_min_ : 0.0;
   summary.dt_max = dt_max_;
   summary.dt_last = dt_last_;
-  double points = static_cast<double>(model.particles.size() + model.mesh.node_count());
+  // Of the whole model (the local one of a rank holds its share and its ghosts).
+  const Model& whole = sim_.model();
+  double points = static_cast<double>(whole.particles.size() + whole.mesh.node_count());
   summary.mass_point_steps_per_second =
       summary.wall_seconds > 0 ? points * static_cast<double>(summary.steps) / summary.wall_seconds : 0.0;
   summary.ledger = final_ledger;
