@@ -1,3 +1,3 @@
 shard_library(core
-  SOURCES units.cpp log.cpp model.cpp mpi_context.cpp exact_sum.cpp
+  SOURCES units.cpp log.cpp model.cpp mpi_context.cpp exact_sum.cpp state_columns.cpp
   DEPS Eigen3::Eigen MPI::MPI_CXX)

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "core/error.hpp"
+#include "core/state_columns.hpp"
 #include "core/timer.hpp"
 #include "dem/approach_bound.hpp"
 
@@ -16,32 +17,27 @@ namespace {
 
 constexpr Index none = -1;
 
-void append(std::vector<double>& out, const Vec3& v) { out.insert(out.end(), {v[0], v[1], v[2]}); }
 Vec3 vec_at(const std::vector<double>& in, std::size_t k) { return {in[3 * k], in[3 * k + 1], in[3 * k + 2]}; }
 
-// The global index and the position, velocity and force of each owned local item.
-void pack_states(const std::vector<std::size_t>& owned, const std::vector<Index>& to_global, const std::vector<Vec3>& x,
-                 const std::vector<Vec3>& v, const std::vector<Vec3>& f, std::vector<std::int64_t>& index,
-                 std::vector<double>& state) {
+// The global index and the gathered state columns (core/state_columns.hpp) of each owned
+// local item.
+void pack_owned_items(const Model& local, Entity entity, const std::vector<std::size_t>& owned,
+                      const std::vector<Index>& to_global, std::vector<std::int64_t>& index,
+                      std::vector<double>& state) {
   index.reserve(index.size() + owned.size());
-  state.reserve(state.size() + 9 * owned.size());
+  state.reserve(state.size() + state_width(entity, gathered) * owned.size());
   for (std::size_t l : owned) {
     index.push_back(to_global[l]);
-    append(state, x[l]);
-    append(state, v[l]);
-    append(state, f[l]);
+    pack_state(local, entity, gathered, l, state);
   }
 }
 
-// The inverse, into the global arrays.
-void unpack_states(const std::vector<std::int64_t>& index, const std::vector<double>& state, std::vector<Vec3>& x,
-                   std::vector<Vec3>& v, std::vector<Vec3>& f) {
-  for (std::size_t k = 0; k < index.size(); ++k) {
-    auto g = static_cast<std::size_t>(index[k]);
-    x[g] = vec_at(state, 3 * k);
-    v[g] = vec_at(state, 3 * k + 1);
-    f[g] = vec_at(state, 3 * k + 2);
-  }
+// The inverse, into the global model.
+void unpack_items(Model& global, Entity entity, const std::vector<std::int64_t>& index,
+                  const std::vector<double>& state) {
+  const std::size_t width = state_width(entity, gathered);
+  for (std::size_t k = 0; k < index.size(); ++k)
+    unpack_state(global, entity, gathered, static_cast<std::size_t>(index[k]), state.data() + width * k);
 }
 
 // to[k] = from[rows[k]]: a column of the local model from the global one.
@@ -636,31 +632,17 @@ bool Decomposition::needs_migration() const {
 }
 
 Decomposition::Snapshot Decomposition::pack_owned() const {
-  const auto& lp = local_->particles;
   const auto& lm = local_->mesh;
   Snapshot mine;
-  pack_states(owned_, local_to_global_, lp.position, lp.velocity, lp.force, mine.index, mine.state);
+  pack_owned_items(*local_, Entity::particle, owned_, local_to_global_, mine.index, mine.state);
   for (std::size_t b = 0; b < local_->bonds.size(); ++b)
     if (local_->bonds.broken[b]) mine.broken.push_back(static_cast<std::int64_t>(bond_to_global_[b]));
-  pack_states(owned_nodes_, node_to_global_, lm.node_position, lm.node_velocity, lm.node_force, mine.node_index,
-              mine.node_state);
-  for (std::size_t k = 0; k < element_to_global_.size(); ++k) {
-    if (!owned_element_flag_[k]) continue;
-    mine.element_index.push_back(element_to_global_[k]);
-    auto& out = mine.element_state;
-    out.push_back(lm.eroded[k]);
-    out.push_back(lm.plastic_strain[k]);
-    out.push_back(lm.damage[k]);
-    out.insert(out.end(), lm.stress[k].begin(), lm.stress[k].end());
-    out.push_back(lm.internal_energy[k]);
-    // The stiffness-form hourglass state (zeros under the viscous form).
-    if (lm.hourglass_force.size() == lm.element_count()) {
-      out.insert(out.end(), lm.hourglass_force[k].begin(), lm.hourglass_force[k].end());
-      out.push_back(lm.hourglass_energy[k]);
-    } else {
-      out.insert(out.end(), 13, 0.0);
-    }
-  }
+  pack_owned_items(*local_, Entity::node, owned_nodes_, node_to_global_, mine.node_index, mine.node_state);
+  std::vector<std::size_t> owned_elements;
+  for (std::size_t k = 0; k < element_to_global_.size(); ++k)
+    if (owned_element_flag_[k]) owned_elements.push_back(k);
+  pack_owned_items(*local_, Entity::element, owned_elements, element_to_global_, mine.element_index,
+                   mine.element_state);
   for (std::size_t k = 0; k < lm.contact_pair.size(); ++k) {
     const auto [point, slot] = lm.contact_pair[k];
     if (!owned_flag_[static_cast<std::size_t>(point)]) continue;
@@ -676,7 +658,7 @@ Decomposition::Snapshot Decomposition::pack_owned() const {
 void Decomposition::unpack_into_global(const Snapshot& all) {
   auto& gp = global_.particles;
   gp.force.resize(gp.size(), Vec3::Zero());
-  unpack_states(all.index, all.state, gp.position, gp.velocity, gp.force);
+  unpack_items(global_, Entity::particle, all.index, all.state);
   // Every bond is local on the rank that owns its first particle, so the ranks' lists hold
   // every broken bond: the flags are replaced, not merged (the snapshot may be older than the
   // global copy, as the last good state of a failed run is).
@@ -684,20 +666,8 @@ void Decomposition::unpack_into_global(const Snapshot& all) {
   for (std::int64_t b : all.broken) global_.bonds.broken[static_cast<std::size_t>(b)] = 1;
   auto& gm = global_.mesh;
   gm.node_force.resize(gm.node_count(), Vec3::Zero());
-  unpack_states(all.node_index, all.node_state, gm.node_position, gm.node_velocity, gm.node_force);
-  for (std::size_t k = 0; k < all.element_index.size(); ++k) {
-    auto e = static_cast<std::size_t>(all.element_index[k]);
-    const double* in = all.element_state.data() + element_state_size * k;
-    gm.eroded[e] = static_cast<std::uint8_t>(in[0]);
-    gm.plastic_strain[e] = in[1];
-    gm.damage[e] = in[2];
-    std::copy(in + 3, in + 9, gm.stress[e].begin());
-    gm.internal_energy[e] = in[9];
-    if (gm.hourglass_force.size() == gm.element_count()) {
-      std::copy(in + 10, in + 22, gm.hourglass_force[e].begin());
-      gm.hourglass_energy[e] = in[22];
-    }
-  }
+  unpack_items(global_, Entity::node, all.node_index, all.node_state);
+  unpack_items(global_, Entity::element, all.element_index, all.element_state);
   gm.stable_dt = all.stable_dt;
   // The pairs of every point come from its owner; sorted by (point, face) as the effect keeps them.
   std::vector<std::size_t> order(all.pair_offset.size());

@@ -81,10 +81,10 @@ class Decomposition {
   // time and step.
   void gather();
 
-  // What a rank contributes to the global state: its owned particles (global index; position,
-  // velocity, force), the global indices of its broken bonds, its owned nodes (as particles)
-  // and booked elements (eroded, plastic strain, stress, internal energy), the contact pairs
-  // of its owned mass points (Mesh::contact_pair), and the stable step of its solid.
+  // What a rank contributes to the global state: its owned particles, nodes and booked
+  // elements (global index; the gathered columns of core/state_columns.hpp), the global
+  // indices of its broken bonds, the contact pairs of its owned mass points
+  // (Mesh::contact_pair), and the stable step of its solid.
   struct Snapshot {
     std::vector<std::int64_t> index;
     std::vector<double> state;
@@ -148,7 +148,6 @@ class Decomposition {
   [[nodiscard]] const std::vector<int>& owner() const { return owner_; }
 
  private:
-  static constexpr std::size_t element_state_size = 23;  // eroded, eps_p, damage, stress, e, hourglass force and energy
   [[nodiscard]] int slab_axis(const std::vector<Vec3>& particles, const std::vector<Vec3>& nodes) const;
   [[nodiscard]] Snapshot pack_owned() const;
   [[nodiscard]] std::vector<EffectTiming> local_timings() const;  // of the local simulations

@@ -434,18 +434,15 @@ double Runner::next_dt() {
       if (parallel_) {
         parallel_->gather(good_snapshot_);
       } else {
-        model.particles.position = good_position_;
-        model.particles.velocity = good_velocity_;
-        model.mesh.node_position = good_node_position_;
-        model.mesh.node_velocity = good_node_velocity_;
-        model.bonds.broken = good_broken_;
+        restore_state(model, good_state_);
       }
       model.time = good_time_;
       model.step = good_step_;
     }
     auto last_good = with_suffix(options_.output, ".last-good.h5");
     if (root()) try {
-        sim_.compute_forces();
+        // The last good state comes with its forces; without one, the current state's.
+        if (!have_good_) sim_.compute_forces();
         write_file(last_good, have_good_ ? good_ledger_ : sim_.ledger());
         msg << "; last good state (step " << model.step << ", t = " << model.time << " s) written to "
             << last_good.string();
@@ -535,11 +532,7 @@ void Runner::check_state() {
   if (parallel_) {
     good_snapshot_ = parallel_->snapshot();
   } else {
-    good_position_ = model.particles.position;
-    good_velocity_ = model.particles.velocity;
-    good_node_position_ = model.mesh.node_position;
-    good_node_velocity_ = model.mesh.node_velocity;
-    good_broken_ = model.bonds.broken;
+    good_state_ = copy_state(model);
   }
   have_good_ = true;
   good_particles_ = sim_.model().particles.size();  // the global model's, on every rank

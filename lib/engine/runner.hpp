@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/state_columns.hpp"
 #include "core/timer.hpp"
 #include "engine/decomposition.hpp"
 #include "engine/simulation.hpp"
@@ -156,8 +157,7 @@ class Runner {
   [[nodiscard]] std::string last_bound() const;
   // /run or /run/state attributes dt_bound_labels, dt_bound_steps, dt_bound_time.
   void write_bounds(h5::File& f, const std::string& group) const;
-  std::vector<Vec3> good_position_, good_velocity_, good_node_position_, good_node_velocity_;
-  std::vector<std::uint8_t> good_broken_;
+  StateCopy good_state_;                   // the last good state (serial)
   Decomposition::Snapshot good_snapshot_;  // MPI: each rank's part of the last good state
   Ledger good_ledger_;
   bool have_good_ = false;

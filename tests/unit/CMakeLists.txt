@@ -1,4 +1,5 @@
-shard_test(test_core SOURCES core/test_units.cpp core/test_exact_sum.cpp core/test_error.cpp core/test_log.cpp DEPS shard_core LABELS unit)
+shard_test(test_core SOURCES core/test_units.cpp core/test_exact_sum.cpp core/test_error.cpp core/test_log.cpp
+           core/test_state_columns.cpp DEPS shard_core LABELS unit)
 shard_test(test_io SOURCES io/test_h5.cpp DEPS shard_io LABELS unit)
 shard_test(test_vtk SOURCES io/test_vtk.cpp DEPS shard_io LABELS unit)
 add_subdirectory(fem)

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "../../verification/dem_lattice.hpp"
+#include "../fem/fem_fixture.hpp"
 #include "core/error.hpp"
 #include "engine/registry.hpp"
 #include "engine/runner.hpp"
@@ -219,6 +220,51 @@ TEST(Runner, StopsAnUnstableRunWithExit3AndKeepsTheLastGoodState) {
   ASSERT_TRUE(fs::exists(scratch("unstable.last-good.h5")));
   Model good = io::read_model(io::open_shard_file(scratch("unstable.last-good.h5")));
   for (const auto& v : good.particles.velocity) ASSERT_TRUE(v.allFinite());
+}
+
+// The last good state of an unstable FEM run is that step's whole state (core/state_columns.hpp):
+// node positions, velocities and forces with the element columns (plastic strain, stress,
+// internal energy, the stiffness-form hourglass state), the same bits as a run stopped at that
+// step holds. Rolling back positions alone and evaluating the forces again would advance the
+// element state by the increment from the diverged positions.
+TEST(Runner, TheLastGoodStateOfAnFemRunIsThatStepsWholeState) {
+  Model m = fem::testing::box_model(fem::testing::al6061(true, true), Vec3(0, 0, 0), Vec3(4e-3, 4e-3, 2e-3), 4, 4, 2);
+  m.scene_name = "struck-block";
+  m.scene_text = "version: 1\nname: struck-block\n";
+  m.run.hourglass = "stiffness";
+  for (std::size_t a = 0; a < m.mesh.node_count(); ++a)  // crushed at 2e5 /s: yields within a step
+    m.mesh.node_velocity[a] = Vec3(0, 0, -400.0 * m.mesh.node_position[a][2] / 2e-3);
+  m.run.dt_safety = 1.05;  // beyond the stable step: the explicit scheme diverges within a few steps
+  const Model start = m;
+  Simulation sim(m, create_effects(m, select_effects(m)));
+  auto out = scratch("unstable-fem.h5");
+  auto last_good = scratch("unstable-fem.last-good.h5");
+  fs::remove(last_good);
+  RunOptions o = options_for(out, 1e-3);
+  o.output_every = 0;
+  o.check_every = 1;
+  Runner runner(sim, o);
+  EXPECT_THROW(runner.run(), InstabilityError);
+  ASSERT_TRUE(fs::exists(last_good));
+  Model good = io::read_model(io::open_shard_file(last_good));
+  ASSERT_GT(good.step, 1);
+
+  Model rerun = start;
+  Simulation again(rerun, create_effects(rerun, select_effects(rerun)));
+  again.apply_prescribed_velocities();
+  again.compute_forces();
+  while (rerun.step < good.step) again.step(again.choose_dt());
+  EXPECT_EQ(good.time, rerun.time);
+  EXPECT_TRUE(same_bits(good.mesh.node_position, rerun.mesh.node_position));
+  EXPECT_TRUE(same_bits(good.mesh.node_velocity, rerun.mesh.node_velocity));
+  EXPECT_TRUE(same_bits(good.mesh.plastic_strain, rerun.mesh.plastic_strain));
+  EXPECT_TRUE(same_bits(good.mesh.stress, rerun.mesh.stress));
+  EXPECT_TRUE(same_bits(good.mesh.internal_energy, rerun.mesh.internal_energy));
+  EXPECT_TRUE(same_bits(good.mesh.hourglass_force, rerun.mesh.hourglass_force));
+  auto file = io::open_shard_file(last_good);
+  EXPECT_TRUE(same_bits(file.read<Vec3>("/run/state/node_force"), rerun.mesh.node_force));
+  // The case exercises what it claims: the block has yielded by then.
+  EXPECT_GT(*std::max_element(good.mesh.plastic_strain.begin(), good.mesh.plastic_strain.end()), 0.0);
 }
 
 namespace {
