@@ -1,35 +1,39 @@
 // Spatial domain decomposition of a DEM run or of an FEM mesh over MPI ranks
-// (docs/parallel.md). For a mesh, nodes take the place of particles and elements that of
-// bonds: a rank owns the nodes of its slab and holds every element of an owned node with all
-// its nodes, ghosts updated by the same halo exchange; the topology is fixed, so a mesh alone
-// never migrates. Debris mass points are held by every rank and owned by the slab that holds
-// them; the local mesh then also reaches their contact halo, and the state is gathered and cut
-// again when a node of a live element has moved half the margin. A coupled model (particles
-// and nodes, tied) is cut with particles and nodes together; a rank also computes completely
-// the nodes its owned tied particles follow and the particles tied to those nodes, and every
-// conversion is made on the gathered global model by every rank alike (docs/parallel.md,
-// "Coupled models"). What follows describes particles.
+// (docs/parallel.md). For a mesh, nodes take the place of particles and elements that of bonds:
+// a rank owns the nodes of its slab and holds every element of an owned node with all its
+// nodes, ghosts updated by the same halo exchange; the topology is fixed, so a mesh alone never
+// migrates. Debris mass points are held by every rank and owned by the slab that holds them;
+// the local mesh then also reaches their contact halo, and the state is gathered and cut again
+// when a node of a live element has moved half the margin along the axis. A coupled model
+// (particles and nodes, tied) is cut with particles and nodes together; a rank also computes
+// completely the nodes its owned tied particles follow and the particles tied to those nodes,
+// and every conversion is made on the gathered global model by every rank alike
+// (docs/parallel.md, "Coupled models"). What follows describes particles.
 //
 // The model is cut into slabs with equal particle counts along the axis whose cuts have the
-// fewest particles within the halo (for a uniform block, its longest axis). Each rank advances a local model: the
-// particles it owns plus ghost copies of every particle that can act on them before the next repartition — all bond
-// partners of owned particles, every particle within 8 R_max + margin of the slab along the axis (the contact reach, 2
-// R_max, and the cells around an owned particle that the kinematic contact time-step bound looks at,
-// dem/approach_bound.hpp), and the particles of smallest and largest radius (so that the bound and its cells are the
-// global ones on every rank). Ghosts receive their owners' positions and velocities after the drift and at the end of
-// every step. When two particles of different ranks may have closed one margin along the axis since the last partition
-// (each rank's largest displacements toward higher and lower coordinates decide it), the owned states are gathered on
-// every rank and the slabs, ghosts and local effects are built again (migration). Nothing here is specific to an
-// effect: the local model is an ordinary Model and its effects are built by the same factory as a serial run's.
+// fewest particles within the halo (for a uniform block, its longest axis). Each rank advances
+// a local model: the particles it owns plus ghost copies of every particle that can act on them
+// before the next repartition — all bond partners of owned particles, every particle within 8
+// R_max + margin of the slab along the axis (the contact reach, 2 R_max, and the cells around
+// an owned particle that the kinematic contact time-step bound looks at,
+// dem/approach_bound.hpp), and the particles of smallest and largest radius (so that the bound
+// and its cells are the global ones on every rank). Ghosts receive their owners' positions and
+// velocities after the drift and at the end of every step. When two particles of different
+// ranks may have closed one margin along the axis since the last partition (each rank's largest
+// displacements toward higher and lower coordinates decide it), the owned states are gathered
+// on every rank and the slabs, ghosts and local effects are built again (migration). Nothing
+// here is specific to an effect: the local model is an ordinary Model and its effects are built
+// by the same factory as a serial run's, told which particles the rank integrates
+// (RankScope::evaluated: the others are ghosts, whose forces are never used).
 //
-// Rank independence: the local model keeps the global particle order, each owned particle
-// has all its bond and contact partners with bit-identical states, and the DEM effects sum
-// each particle's forces over partners sorted by id; so forces, velocities and positions of
-// owned particles are the serial ones bit for bit. Bonds that cross a slab boundary exist on
-// both ranks and are broken by both from the same positions. The time step is the global
-// minimum of the local stable steps, which equals the serial one (see docs/parallel.md). The
-// ledger is the sum over ranks of exact partial sums (core/exact_sum.hpp) over what each rank
-// owns, so it too is the serial one bit for bit, without gathering the state.
+// Rank independence: the local model keeps the global particle order, each owned particle has
+// all its bond and contact partners with bit-identical states, and the DEM effects sum each
+// particle's forces over partners sorted by id; so forces, velocities and positions of owned
+// particles are the serial ones bit for bit. Bonds that cross a slab boundary exist on both
+// ranks and are broken by both from the same positions. The time step is the global minimum of
+// the local stable steps, which equals the serial one (see docs/parallel.md). The ledger is the
+// sum over ranks of exact partial sums (core/exact_sum.hpp) over what each rank owns, so it too
+// is the serial one bit for bit, without gathering the state.
 #pragma once
 
 #include <array>
@@ -74,7 +78,8 @@ class Decomposition {
   void compute_forces();
   // Prescribed velocity components of the owned particles (once before the first step).
   void apply_prescribed_velocities();
-  // Migrates if some particle moved more than half the margin, then one velocity-Verlet step.
+  // Migrates if two items of different ranks may have closed one margin, then one
+  // velocity-Verlet step.
   void step(double dt);
   // Writes the owned particles' positions, velocities and forces and the broken flags into
   // the global model on root (the other ranks' global copies are left stale), with model
