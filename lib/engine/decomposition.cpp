@@ -98,47 +98,74 @@ Decomposition::Decomposition(const MpiContext& mpi, Model& global, EffectFactory
     halo_ = p.size() > 0 ? 2.0 * reach + 2.0 * travel + margin_ : 0.0;
     window_ = reach + 0.5 * margin_ + travel;
   } else {
-    // Eight radii: a repartition (an all-gather and a rebuild of the local effects, a few
-    // steps' work) about every 8 R / (v_max dt) steps, ghosts in a layer of 10 R on each side.
-    // Against four radii this halves the repartitions of a 5 km/s impact for about 50 % more
-    // ghosts, and was faster on two ranks (docs/parallel.md).
-    margin_ = options_.margin > 0 ? options_.margin : 8.0 * r_max;
     // Contact acts below R_i + R_j <= 2 R_max, and its kinematic time-step bound looks at the
     // particles of the cells around each owned one, within 2 h = 8 R_max of it
-    // (dem/approach_bound.hpp); between partitions two particles close at most one margin
-    // (each moves at most half of it).
+    // (dem/approach_bound.hpp); between partitions two particles close at most one margin.
+    margin_ = options_.margin > 0 ? options_.margin : 8.0 * r_max;
     halo_ = 2.0 * dem::ApproachBound::cell_in_radii * r_max + margin_;
   }
   if (options_.global_simulation)
     for (const auto& e : options_.global_simulation->effects()) changes_whole_model_ |= e->changes_whole_model();
-  axis_ = slab_axis(debris_ ? std::vector<Vec3>{} : p.position, mesh.node_position);
+  const auto& axis_particles = debris_ ? std::vector<Vec3>{} : p.position;
+  axis_ = slab_axis(axis_particles, mesh.node_position);
+  // A wider margin where ghosts are cheap: of 8, 16 and 32 radii the widest whose halos hold
+  // at most a tenth of the items (the ghosts of a rank, on average, a tenth of its slab). A
+  // migration (an all-gather and every local effect built again, the work of several steps)
+  // comes about every margin / (v_max dt) steps, so a thin structure cut across its walls (the
+  // satellite: 3 % ghosts at 8 radii, 7 % at 32) migrates a quarter as often, while a compact
+  // block (23 % at 8 radii) keeps 8 (docs/parallel.md).
+  if (!debris_ && options_.margin <= 0 && mpi_.size() > 1) {
+    const double cells = 2.0 * dem::ApproachBound::cell_in_radii * r_max;
+    const double items = static_cast<double>(axis_particles.size() + mesh.node_count());
+    for (double radii : {16.0, 32.0})
+      if (static_cast<double>(near_cuts(axis_particles, mesh.node_position, axis_, cells + radii * r_max)) <=
+          0.1 * items) {
+        margin_ = radii * r_max;
+        halo_ = cells + margin_;
+      }
+  }
   partition();
 }
 
-// The axis of the slabs: the one whose equal-count cuts have the fewest items within the halo
-// of a cut (the ghosts to hold and exchange), ties to the longest extent. For a uniform block
-// that is its longest axis; a model with a thin dense layer (a DEM layer on an FEM block, a
-// plate) is cut across the layer rather than through it.
-int Decomposition::slab_axis(const std::vector<Vec3>& particles, const std::vector<Vec3>& nodes) const {
+// The items within `halo` of the equal-count cuts along `axis` (the ghosts to hold and
+// exchange), counted once per cut.
+std::size_t Decomposition::near_cuts(const std::vector<Vec3>& particles, const std::vector<Vec3>& nodes, int axis,
+                                     double halo) const {
   const auto ranks = static_cast<std::size_t>(mpi_.size());
   const std::size_t count = particles.size() + nodes.size();
   if (count == 0) return 0;
+  std::vector<double> c(count);
+  for (std::size_t k = 0; k < particles.size(); ++k) c[k] = particles[k][axis];
+  for (std::size_t k = 0; k < nodes.size(); ++k) c[particles.size() + k] = nodes[k][axis];
+  std::sort(c.begin(), c.end());
+  std::size_t near = 0;
+  for (std::size_t r = 1; r < ranks; ++r) {
+    const double cut = c[r * count / ranks];
+    near += static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), cut + halo) -
+                                     std::lower_bound(c.begin(), c.end(), cut - halo));
+  }
+  return near;
+}
+
+// The axis of the slabs: the one whose equal-count cuts have the fewest items within the halo
+// of a cut, ties to the longest extent. For a uniform block that is its longest axis; a model
+// with a thin dense layer (a DEM layer on an FEM block, a plate) is cut across the layer rather
+// than through it. (A mesh alone has no spatial halo: then the nodes on the cut planes rank the
+// axes.)
+int Decomposition::slab_axis(const std::vector<Vec3>& particles, const std::vector<Vec3>& nodes) const {
+  if (particles.size() + nodes.size() == 0) return 0;
   int best = 0;
   std::size_t best_ghosts = 0;
   double best_extent = 0;
-  std::vector<double> c(count);
   for (int axis = 0; axis < 3; ++axis) {
-    for (std::size_t k = 0; k < particles.size(); ++k) c[k] = particles[k][axis];
-    for (std::size_t k = 0; k < nodes.size(); ++k) c[particles.size() + k] = nodes[k][axis];
-    std::sort(c.begin(), c.end());
-    const double extent = c.back() - c.front();
-    // A mesh alone has no spatial halo: then the nodes on the cut planes rank the axes.
-    std::size_t ghosts = 0;
-    for (std::size_t r = 1; r < ranks; ++r) {
-      const double cut = c[r * count / ranks];
-      ghosts += static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), cut + halo_) -
-                                         std::lower_bound(c.begin(), c.end(), cut - halo_));
-    }
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const auto* set : {&particles, &nodes})
+      for (const auto& x : *set) {
+        lo = std::min(lo, x[axis]);
+        hi = std::max(hi, x[axis]);
+      }
+    const double extent = hi - lo;
+    const std::size_t ghosts = near_cuts(particles, nodes, axis, halo_);
     if (axis == 0 || ghosts < best_ghosts || (ghosts == best_ghosts && extent > best_extent)) {
       best = axis;
       best_ghosts = ghosts;

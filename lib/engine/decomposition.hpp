@@ -154,6 +154,8 @@ class Decomposition {
 
  private:
   [[nodiscard]] int slab_axis(const std::vector<Vec3>& particles, const std::vector<Vec3>& nodes) const;
+  [[nodiscard]] std::size_t near_cuts(const std::vector<Vec3>& particles, const std::vector<Vec3>& nodes, int axis,
+                                      double halo) const;
   [[nodiscard]] Snapshot pack_owned() const;
   [[nodiscard]] std::vector<EffectTiming> local_timings() const;  // of the local simulations
   void unpack_into_global(const Snapshot& all);  // the concatenation over ranks
