@@ -215,17 +215,22 @@ bool ContactEffect::admit_broken_pairs(const Model& model) {
   return true;
 }
 
-// Which pairs a list must hold. Positions move by at most skin/4 ("resting" particles, since
-// the full rebuild) or skin/2 ("moving" ones, since their last search) between searches:
+// Which pairs a list must hold. Positions stay within skin/4 of where they were at the full
+// rebuild ("resting" particles) or within skin/3 of where they were last searched ("moving"
+// ones):
 //  - a full rebuild lists the pairs within R_i + R_j + skin/2: two particles that both still
 //    rest have each moved at most skin/4 since, so a pair beyond that reach cannot touch (a
 //    resting lattice keeps its second neighbours, at 2.83 R, out of the lists);
 //  - a particle that has moved more than skin/4 since the full rebuild is "moving" and is
-//    searched again, within R_i + R_j + skin, at once and whenever it has moved skin/2 since
+//    searched again, within R_i + R_j + skin, at once and whenever it has moved skin/3 since
 //    its last search; every partner found gets it inserted into its own list. A pair with a
 //    moving particle is covered by the later of the two searches (a resting particle's last
-//    "search" is the full rebuild, at the same skin or more), and each side has moved at most
-//    skin/2 since;
+//    "search" is the full rebuild, at the same skin or more): since then the later-searched
+//    one has moved at most skin/3 and the other at most 2 skin/3 (it may swing back through
+//    the point of its own search and beyond), a resting one at most skin/2, so the pair has
+//    closed by at most the skin. (With skin/2 for the moving ones the pair could close by
+//    1.5 skin unseen: test Contact.TwoMovingParticlesSearchedAtDifferentStepsKeepTheirPair;
+//    the 1.5 mm satellite lost a pair that way at 45 us.)
 //  - a pair held by an intact bond is left out and inserted into both lists when the bond breaks.
 // Lists only ever hold a superset of the touching pairs, and forces skip pairs beyond
 // R_i + R_j, so the force sum does not depend on which particles were searched when. A full
@@ -266,7 +271,7 @@ void ContactEffect::add_forces(Model& model) {
   if (built_at_.size() != n) {
     full_rebuild(model);
   } else {
-    const double quarter2 = 0.0625 * skin_ * skin_, half2 = 0.25 * skin_ * skin_;
+    const double quarter2 = 0.0625 * skin_ * skin_, third2 = skin_ * skin_ / 9.0;
     std::vector<std::int32_t> moved;
     for (std::size_t i = 0; i < n; ++i) {
       if (!moving_[i]) {
@@ -275,7 +280,7 @@ void ContactEffect::add_forces(Model& model) {
         moving_list_.push_back(static_cast<std::int32_t>(i));
         if (evaluates(i)) ++moving_evaluated_;
         moved.push_back(static_cast<std::int32_t>(i));
-      } else if ((p.position[i] - searched_at_[i]).squaredNorm() > half2) {
+      } else if ((p.position[i] - searched_at_[i]).squaredNorm() > third2) {
         moved.push_back(static_cast<std::int32_t>(i));
       }
     }

@@ -379,6 +379,48 @@ TEST(Contact, PartialRebuildsGiveTheForcesOfAFreshList) {
               static_cast<long long>(contact->partial_rebuilds()));
 }
 
+TEST(Contact, TwoMovingParticlesSearchedAtDifferentStepsKeepTheirPair) {
+  // Two particles that move (beyond a quarter of the skin since the full rebuild) are searched
+  // again at steps of their own. Between its searches a particle moves at most the re-search
+  // distance d from where it was last searched, so since the *later* search of a pair the
+  // other one may have moved 2 d (back through its own search point and beyond): the pair
+  // closes by at most 3 d, which must not exceed the skin (d = skin / 3). Here k swings back
+  // by just under half the skin, which a re-search distance of half the skin let through:
+  // at the third evaluation the two touch with neither in the other's list.
+  Model m;
+  m.scene_name = "swing";
+  m.scene_text = "version: 1\n";
+  m.materials = {demtest::aluminium_6061(0.02)};
+  demtest::add_body(m, demtest::box_body("b", "sc", 1e-4, Vec3(0, 0, 0), Vec3(1e-3, 1e-4, 0)));
+  m.bonds = Bonds{};
+  const double r = m.particles.radius[0];
+  ASSERT_GE(m.particles.size(), 12u);  // two moving ones stay below a quarter: no full rebuild
+  for (std::size_t p = 2; p < m.particles.size(); ++p)
+    m.particles.position[p] = Vec3(10.0 * r * static_cast<double>(p), 100.0 * r, 0);  // at rest, apart
+  auto& x = m.particles.position;
+  ContactEffect contact(m);  // skin = r
+  auto evaluate = [&](double xi, double xk) {
+    x[0] = Vec3(xi * r, 0, 0);
+    x[1] = Vec3(xk * r, 0, 0);
+    m.particles.force.assign(m.particles.size(), Vec3::Zero());
+    contact.add_forces(m);
+    auto kept = m.particles.force;
+    m.particles.force.assign(m.particles.size(), Vec3::Zero());
+    ContactEffect fresh(m);
+    fresh.add_forces(m);
+    return std::memcmp(kept.data(), m.particles.force.data(), kept.size() * sizeof(Vec3)) == 0;
+  };
+  EXPECT_TRUE(evaluate(0.0, 4.0));    // the full rebuild: 4 r apart, no pair
+  EXPECT_TRUE(evaluate(0.0, 4.3));    // k moves 0.3 r: searched, i out of reach (2 r + skin)
+  EXPECT_TRUE(evaluate(1.59, 4.79));  // k 0.49 r further; i moves and is searched, 3.2 r apart
+  EXPECT_TRUE(evaluate(2.08, 3.81));  // k swings back 0.98 r, i 0.49 r on: 1.73 r, touching
+  EXPECT_GT((x[1] - x[0]).norm(), 0.0);
+  EXPECT_EQ(contact.rebuilds(), 1);
+  m.particles.force.assign(m.particles.size(), Vec3::Zero());
+  contact.add_forces(m);
+  EXPECT_NE(m.particles.force[0].norm(), 0.0) << "the pair touches";
+}
+
 TEST(Contact, AWiderSkinInAnExpandingCloudKeepsTheForcesOfAFreshList) {
   // An unbonded block flying apart (v = x / 2 us from its centre, plus a random jitter that
   // makes pairs meet): every particle moves, full rebuilds come every few steps and the skin
