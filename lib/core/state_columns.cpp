@@ -6,8 +6,6 @@ namespace shard {
 
 namespace {
 
-constexpr unsigned both = gathered | rolled_back;
-
 void read_vec(const Vec3& v, double* out) { std::copy(v.data(), v.data() + 3, out); }
 void write_vec(Vec3& v, const double* in) { v = Vec3(in[0], in[1], in[2]); }
 
@@ -27,43 +25,43 @@ void read_optional(const std::vector<double>& column, std::size_t item, double* 
 
 const std::vector<StateColumn>& state_columns() {
   static const std::vector<StateColumn> table = {
-      {"position", Entity::particle, 3, both,
+      {"position", Entity::particle, 3,
        [](const Model& m, std::size_t i, double* o) { read_vec(m.particles.position[i], o); },
        [](Model& m, std::size_t i, const double* v) { write_vec(m.particles.position[i], v); }},
-      {"velocity", Entity::particle, 3, both,
+      {"velocity", Entity::particle, 3,
        [](const Model& m, std::size_t i, double* o) { read_vec(m.particles.velocity[i], o); },
        [](Model& m, std::size_t i, const double* v) { write_vec(m.particles.velocity[i], v); }},
-      {"force", Entity::particle, 3, both,
+      {"force", Entity::particle, 3,
        [](const Model& m, std::size_t i, double* o) { read_vec(m.particles.force[i], o); },
        [](Model& m, std::size_t i, const double* v) { write_vec(m.particles.force[i], v); }},
-      {"node_position", Entity::node, 3, both,
+      {"node_position", Entity::node, 3,
        [](const Model& m, std::size_t a, double* o) { read_vec(m.mesh.node_position[a], o); },
        [](Model& m, std::size_t a, const double* v) { write_vec(m.mesh.node_position[a], v); }},
-      {"node_velocity", Entity::node, 3, both,
+      {"node_velocity", Entity::node, 3,
        [](const Model& m, std::size_t a, double* o) { read_vec(m.mesh.node_velocity[a], o); },
        [](Model& m, std::size_t a, const double* v) { write_vec(m.mesh.node_velocity[a], v); }},
-      {"node_force", Entity::node, 3, both,
+      {"node_force", Entity::node, 3,
        [](const Model& m, std::size_t a, double* o) { read_vec(m.mesh.node_force[a], o); },
        [](Model& m, std::size_t a, const double* v) { write_vec(m.mesh.node_force[a], v); }},
-      {"eroded", Entity::element, 1, both, [](const Model& m, std::size_t e, double* o) { *o = m.mesh.eroded[e]; },
+      {"eroded", Entity::element, 1, [](const Model& m, std::size_t e, double* o) { *o = m.mesh.eroded[e]; },
        [](Model& m, std::size_t e, const double* v) { m.mesh.eroded[e] = static_cast<std::uint8_t>(*v); }},
-      {"plastic_strain", Entity::element, 1, both,
+      {"plastic_strain", Entity::element, 1,
        [](const Model& m, std::size_t e, double* o) { *o = m.mesh.plastic_strain[e]; },
        [](Model& m, std::size_t e, const double* v) { m.mesh.plastic_strain[e] = *v; }},
-      {"damage", Entity::element, 1, both, [](const Model& m, std::size_t e, double* o) { *o = m.mesh.damage[e]; },
+      {"damage", Entity::element, 1, [](const Model& m, std::size_t e, double* o) { *o = m.mesh.damage[e]; },
        [](Model& m, std::size_t e, const double* v) { m.mesh.damage[e] = *v; }},
-      {"stress", Entity::element, 6, both,
+      {"stress", Entity::element, 6,
        [](const Model& m, std::size_t e, double* o) { std::copy(m.mesh.stress[e].begin(), m.mesh.stress[e].end(), o); },
        [](Model& m, std::size_t e, const double* v) { std::copy(v, v + 6, m.mesh.stress[e].begin()); }},
-      {"internal_energy", Entity::element, 1, both,
+      {"internal_energy", Entity::element, 1,
        [](const Model& m, std::size_t e, double* o) { *o = m.mesh.internal_energy[e]; },
        [](Model& m, std::size_t e, const double* v) { m.mesh.internal_energy[e] = *v; }},
-      {"hourglass_force", Entity::element, 12, both,
+      {"hourglass_force", Entity::element, 12,
        [](const Model& m, std::size_t e, double* o) { read_optional(m.mesh.hourglass_force, e, o); },
        [](Model& m, std::size_t e, const double* v) {
          if (e < m.mesh.hourglass_force.size()) std::copy(v, v + 12, m.mesh.hourglass_force[e].begin());
        }},
-      {"hourglass_energy", Entity::element, 1, both,
+      {"hourglass_energy", Entity::element, 1,
        [](const Model& m, std::size_t e, double* o) { read_optional(m.mesh.hourglass_energy, e, o); },
        [](Model& m, std::size_t e, const double* v) {
          if (e < m.mesh.hourglass_energy.size()) m.mesh.hourglass_energy[e] = *v;
@@ -84,24 +82,24 @@ std::size_t item_count(const Model& model, Entity entity) {
   return 0;
 }
 
-std::size_t state_width(Entity entity, unsigned use) {
+std::size_t state_width(Entity entity) {
   std::size_t width = 0;
   for (const auto& c : state_columns())
-    if (c.entity == entity && (c.use & use)) width += c.width;
+    if (c.entity == entity) width += c.width;
   return width;
 }
 
-void pack_state(const Model& model, Entity entity, unsigned use, std::size_t item, std::vector<double>& out) {
+void pack_state(const Model& model, Entity entity, std::size_t item, std::vector<double>& out) {
   for (const auto& c : state_columns()) {
-    if (c.entity != entity || !(c.use & use)) continue;
+    if (c.entity != entity) continue;
     out.resize(out.size() + c.width);
     c.read(model, item, out.data() + out.size() - c.width);
   }
 }
 
-void unpack_state(Model& model, Entity entity, unsigned use, std::size_t item, const double* in) {
+void unpack_state(Model& model, Entity entity, std::size_t item, const double* in) {
   for (const auto& c : state_columns()) {
-    if (c.entity != entity || !(c.use & use)) continue;
+    if (c.entity != entity) continue;
     c.write(model, item, in);
     in += c.width;
   }
@@ -116,8 +114,8 @@ StateCopy copy_state(const Model& model) {
   for (Entity entity : entities) {
     auto& out = copy.columns[static_cast<std::size_t>(entity)];
     const std::size_t n = item_count(model, entity);
-    out.reserve(n * state_width(entity, rolled_back));
-    for (std::size_t k = 0; k < n; ++k) pack_state(model, entity, rolled_back, k, out);
+    out.reserve(n * state_width(entity));
+    for (std::size_t k = 0; k < n; ++k) pack_state(model, entity, k, out);
   }
   copy.broken = model.bonds.broken;
   copy.contact_pair = model.mesh.contact_pair;
@@ -130,9 +128,8 @@ StateCopy copy_state(const Model& model) {
 void restore_state(Model& model, const StateCopy& copy) {
   for (Entity entity : entities) {
     const auto& in = copy.columns[static_cast<std::size_t>(entity)];
-    const std::size_t width = state_width(entity, rolled_back);
-    for (std::size_t k = 0; k < item_count(model, entity); ++k)
-      unpack_state(model, entity, rolled_back, k, in.data() + k * width);
+    const std::size_t width = state_width(entity);
+    for (std::size_t k = 0; k < item_count(model, entity); ++k) unpack_state(model, entity, k, in.data() + k * width);
   }
   model.bonds.broken = copy.broken;
   model.mesh.contact_pair = copy.contact_pair;

@@ -1,6 +1,6 @@
 // The evolving state of a model as one table (docs/architecture.md, "State columns"): every
 // per-item column of particles, nodes and elements that a run changes, with its width in
-// doubles and what it is needed for. A decomposed run packs the columns of its owned items
+// doubles. A decomposed run packs the columns of its owned items
 // for a gather or a migration from this table (engine/decomposition.cpp), and a run that
 // becomes unstable goes back to a copy made from it (engine/runner.cpp), serial or not, so what
 // is gathered and what is rolled back cannot disagree. A column added to the model's state is
@@ -22,17 +22,10 @@ namespace shard {
 
 enum class Entity { particle, node, element };
 
-// What a column is needed for (bit flags).
-enum StateUse : unsigned {
-  gathered = 1,     // carried from the owning rank in a gather or a migration
-  rolled_back = 2,  // restored with the last good state of a run that became unstable
-};
-
 struct StateColumn {
   std::string_view name;  // the model file's dataset (DESIGN.md §4.2), without its group
   Entity entity;
   std::size_t width;  // doubles per item
-  unsigned use;       // StateUse flags
   // The item's values, and the inverse. An optional column the model does not hold (the
   // stiffness-form hourglass state under the viscous form) reads as zeros and is not written.
   void (*read)(const Model&, std::size_t item, double* out);
@@ -41,19 +34,19 @@ struct StateColumn {
 
 // Particles: position, velocity, force; nodes: node_position, node_velocity, node_force;
 // elements: eroded, plastic_strain, damage, stress, internal_energy, hourglass_force,
-// hourglass_energy. Every column is both gathered and rolled back: the forces are those the
-// state's step ended with, which a migration continues from and a last good state is written
-// with (evaluating them again would advance the FEM element state by the increment from the
-// failed state).
+// hourglass_energy. Every column is gathered and rolled back, the forces too: they are those
+// the state's step ended with, which a migration continues from and a last good state is
+// written with (evaluating them again would advance the FEM element state by the increment
+// from the failed state).
 const std::vector<StateColumn>& state_columns();
 
 // Items of an entity in the model.
 std::size_t item_count(const Model& model, Entity entity);
-// Doubles per item over the entity's columns with any of the `use` flags.
-std::size_t state_width(Entity entity, unsigned use);
-// Appends those columns' values of `item`, in table order; unpack_state reads them back.
-void pack_state(const Model& model, Entity entity, unsigned use, std::size_t item, std::vector<double>& out);
-void unpack_state(Model& model, Entity entity, unsigned use, std::size_t item, const double* in);
+// Doubles per item over the entity's columns.
+std::size_t state_width(Entity entity);
+// Appends the entity's column values of `item`, in table order; unpack_state reads them back.
+void pack_state(const Model& model, Entity entity, std::size_t item, std::vector<double>& out);
+void unpack_state(Model& model, Entity entity, std::size_t item, const double* in);
 
 // The rolled-back state of a whole model: the table's columns of every item, the bonds'
 // broken flags and the mass-point contact pairs with their solid's stable step.

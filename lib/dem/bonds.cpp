@@ -236,9 +236,9 @@ void BondsEffect::add_forces(Model& model) {
 }
 
 void BondsEffect::set_ledger_scope(const RankScope& scope) {
-  const bool narrower = scope.evaluated != ledger_scope().evaluated;
+  const bool changed = scope.evaluated != ledger_scope().evaluated;
   Effect::set_ledger_scope(scope);
-  if (narrower) end_.clear();  // add_forces builds again
+  if (changed) end_.clear();  // add_forces builds again
 }
 
 double BondsEffect::pair_share(const Model& model, std::size_t i, std::size_t j) const {

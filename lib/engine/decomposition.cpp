@@ -19,25 +19,25 @@ constexpr Index none = -1;
 
 Vec3 vec_at(const std::vector<double>& in, std::size_t k) { return {in[3 * k], in[3 * k + 1], in[3 * k + 2]}; }
 
-// The global index and the gathered state columns (core/state_columns.hpp) of each owned
+// The global index and the state columns (core/state_columns.hpp) of each owned
 // local item.
 void pack_owned_items(const Model& local, Entity entity, const std::vector<std::size_t>& owned,
                       const std::vector<Index>& to_global, std::vector<std::int64_t>& index,
                       std::vector<double>& state) {
   index.reserve(index.size() + owned.size());
-  state.reserve(state.size() + state_width(entity, gathered) * owned.size());
+  state.reserve(state.size() + state_width(entity) * owned.size());
   for (std::size_t l : owned) {
     index.push_back(to_global[l]);
-    pack_state(local, entity, gathered, l, state);
+    pack_state(local, entity, l, state);
   }
 }
 
 // The inverse, into the global model.
 void unpack_items(Model& global, Entity entity, const std::vector<std::int64_t>& index,
                   const std::vector<double>& state) {
-  const std::size_t width = state_width(entity, gathered);
+  const std::size_t width = state_width(entity);
   for (std::size_t k = 0; k < index.size(); ++k)
-    unpack_state(global, entity, gathered, static_cast<std::size_t>(index[k]), state.data() + width * k);
+    unpack_state(global, entity, static_cast<std::size_t>(index[k]), state.data() + width * k);
 }
 
 // to[k] = from[rows[k]]: a column of the local model from the global one.

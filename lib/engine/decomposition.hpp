@@ -87,7 +87,7 @@ class Decomposition {
   void gather();
 
   // What a rank contributes to the global state: its owned particles, nodes and booked
-  // elements (global index; the gathered columns of core/state_columns.hpp), the global
+  // elements (global index; the columns of core/state_columns.hpp), the global
   // indices of its broken bonds, the contact pairs of its owned mass points
   // (Mesh::contact_pair), and the stable step of its solid.
   struct Snapshot {

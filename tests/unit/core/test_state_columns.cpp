@@ -44,9 +44,9 @@ Model small_model(bool stiffness_hourglass) {
 
 TEST(StateColumns, WidthsAreThoseOfTheModelsColumns) {
   // position, velocity, force; stress 6 and hourglass force 12 with five scalars.
-  EXPECT_EQ(state_width(Entity::particle, gathered), 9u);
-  EXPECT_EQ(state_width(Entity::node, rolled_back), 9u);
-  EXPECT_EQ(state_width(Entity::element, gathered | rolled_back), 23u);
+  EXPECT_EQ(state_width(Entity::particle), 9u);
+  EXPECT_EQ(state_width(Entity::node), 9u);
+  EXPECT_EQ(state_width(Entity::element), 23u);
 }
 
 TEST(StateColumns, PackThenUnpackCarriesEveryColumnToAnotherModel) {
@@ -56,10 +56,10 @@ TEST(StateColumns, PackThenUnpackCarriesEveryColumnToAnotherModel) {
   to.mesh.hourglass_force[0] = {};
   to.particles.position[1] = Vec3::Zero();
   std::vector<double> packed;
-  pack_state(from, Entity::particle, gathered, 1, packed);
-  pack_state(from, Entity::element, gathered, 0, packed);
-  unpack_state(to, Entity::particle, gathered, 1, packed.data());
-  unpack_state(to, Entity::element, gathered, 0, packed.data() + state_width(Entity::particle, gathered));
+  pack_state(from, Entity::particle, 1, packed);
+  pack_state(from, Entity::element, 0, packed);
+  unpack_state(to, Entity::particle, 1, packed.data());
+  unpack_state(to, Entity::element, 0, packed.data() + state_width(Entity::particle));
   EXPECT_EQ(to.particles.position[1], from.particles.position[1]);
   EXPECT_EQ(to.particles.force[1], from.particles.force[1]);
   EXPECT_EQ(to.mesh.stress[0], from.mesh.stress[0]);
@@ -70,11 +70,11 @@ TEST(StateColumns, PackThenUnpackCarriesEveryColumnToAnotherModel) {
 TEST(StateColumns, AnAbsentOptionalColumnPacksAsZerosAndIsNotWritten) {
   const Model viscous = small_model(false);
   std::vector<double> packed;
-  pack_state(viscous, Entity::element, gathered, 0, packed);
+  pack_state(viscous, Entity::element, 0, packed);
   ASSERT_EQ(packed.size(), 23u);
   EXPECT_EQ(packed[10], 0.0);  // the first hourglass force component, after eroded..internal_energy
   Model to = small_model(false);
-  unpack_state(to, Entity::element, gathered, 0, packed.data());
+  unpack_state(to, Entity::element, 0, packed.data());
   EXPECT_TRUE(to.mesh.hourglass_force.empty());
 }
 
