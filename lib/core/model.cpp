@@ -1,5 +1,7 @@
 #include "core/model.hpp"
 
+#include <algorithm>
+
 namespace shard {
 
 void Particles::resize(std::size_t n) {
@@ -39,6 +41,21 @@ void Mesh::resize_elements(std::size_t n) {
   damage.resize(n);
   stress.resize(n, std::array<double, 6>{});
   internal_energy.resize(n);
+}
+
+void Mesh::sort_node_contact_pairs() {
+  std::vector<std::size_t> order(node_contact_pair.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return node_contact_pair[a] < node_contact_pair[b]; });
+  std::vector<std::array<std::int64_t, 2>> pairs(order.size());
+  std::vector<double> offsets(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    pairs[k] = node_contact_pair[order[k]];
+    offsets[k] = node_contact_offset[order[k]];
+  }
+  node_contact_pair = std::move(pairs);
+  node_contact_offset = std::move(offsets);
 }
 
 double Mesh::take_element_energy(std::size_t e) {

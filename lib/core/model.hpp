@@ -139,6 +139,11 @@ struct Mesh {
   std::vector<std::array<std::int64_t, 2>> contact_pair;
   std::vector<double> contact_offset;
   std::vector<double> contact_dashpot;
+  // FEM body contact on faces that erosion uncovered (fem_contact): (node, element * 6 + local
+  // face) of each node behind such a face at the last force evaluation, sorted, and the initial
+  // depth not pushed back (m).
+  std::vector<std::array<std::int64_t, 2>> node_contact_pair;
+  std::vector<double> node_contact_offset;
   // Stiffness-form hourglass control (docs/fem.md): per element the hourglass generalized
   // forces Q_a of the four modes (Q_a,x Q_a,y Q_a,z for a = 0..3, N) and the energy they store
   // (J); empty under the viscous form.
@@ -153,6 +158,8 @@ struct Mesh {
   // internal energy plus its stored hourglass energy (J) and zeroes them, its stress and its
   // hourglass forces.
   double take_element_energy(std::size_t e);
+  // Sorts node_contact_pair (and the offsets with it) by (node, face).
+  void sort_node_contact_pairs();
 };
 
 // Debris as free mass points (shard-fragments output, shard-plate input).

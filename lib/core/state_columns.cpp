@@ -121,6 +121,8 @@ StateCopy copy_state(const Model& model) {
   copy.contact_pair = model.mesh.contact_pair;
   copy.contact_offset = model.mesh.contact_offset;
   copy.contact_dashpot = model.mesh.contact_dashpot;
+  copy.node_contact_pair = model.mesh.node_contact_pair;
+  copy.node_contact_offset = model.mesh.node_contact_offset;
   copy.stable_dt = model.mesh.stable_dt;
   return copy;
 }
@@ -135,6 +137,8 @@ void restore_state(Model& model, const StateCopy& copy) {
   model.mesh.contact_pair = copy.contact_pair;
   model.mesh.contact_offset = copy.contact_offset;
   model.mesh.contact_dashpot = copy.contact_dashpot;
+  model.mesh.node_contact_pair = copy.node_contact_pair;
+  model.mesh.node_contact_offset = copy.node_contact_offset;
   model.mesh.stable_dt = copy.stable_dt;
 }
 

@@ -49,12 +49,14 @@ void pack_state(const Model& model, Entity entity, std::size_t item, std::vector
 void unpack_state(Model& model, Entity entity, std::size_t item, const double* in);
 
 // The rolled-back state of a whole model: the table's columns of every item, the bonds'
-// broken flags and the mass-point contact pairs with their solid's stable step.
+// broken flags, the mass-point and node contact pairs and the solid's stable step.
 struct StateCopy {
   std::array<std::vector<double>, 3> columns;  // per Entity, item-major
   std::vector<std::uint8_t> broken;
   std::vector<std::array<std::int64_t, 2>> contact_pair;
   std::vector<double> contact_offset, contact_dashpot;
+  std::vector<std::array<std::int64_t, 2>> node_contact_pair;
+  std::vector<double> node_contact_offset;
   double stable_dt = 0;
 };
 StateCopy copy_state(const Model& model);

@@ -72,6 +72,13 @@ Decomposition::Decomposition(const MpiContext& mpi, Model& global, EffectFactory
   const bool only_masspoints = std::all_of(p.body.begin(), p.body.end(), is_masspoint);
   coupled_ = has_mesh && (!global_.coupling.empty() || !only_masspoints || global_.bonds.size() > 0);
   debris_ = has_mesh && !coupled_;
+  // FEM bodies that meet each other's faces need a spatial halo of elements; the global
+  // simulation's effects say whether they do (checked against the local effects in partition()).
+  if (options_.global_simulation)
+    for (const auto& e : options_.global_simulation->effects()) fem_contact_ |= has_mesh && e->name() == "fem_contact";
+  double h = 0;  // the largest FEM element size
+  for (const auto& b : global_.bodies)
+    if (b.method == Method::fem) h = std::max(h, b.spacing);
   if (global_.masspoints.size() > 0 || (coupled_ && std::any_of(p.body.begin(), p.body.end(), is_masspoint)))
     throw InputError("the MPI domain decomposition runs DEM particles, FEM meshes with debris mass points, or coupled "
                      "FEM-DEM models without mass points; this model has mass points beside DEM particles or FEM "
@@ -88,14 +95,17 @@ Decomposition::Decomposition(const MpiContext& mpi, Model& global, EffectFactory
     // touch, and each owned point all the faces the contact's time-step criterion looks at
     // (r + 2 s + a face's radius), with no false exterior face (those lie beyond H) in reach;
     // the margin is what the nodes may move before a repartition (docs/parallel.md).
-    double h = 0, v_max = 0, tau_max = 0;
-    for (const auto& b : global_.bodies)
-      if (b.method == Method::fem) h = std::max(h, b.spacing);
+    // Node-to-face contact between FEM bodies (fem_contact) reaches as far, a node's faces
+    // within a face's extent and half an element's depth of it (below 1.5 h), with v_max over
+    // the nodes.
+    double v_max = 0, tau_max = 0;
     for (const auto& v : p.velocity) v_max = std::max(v_max, v.norm());
+    if (fem_contact_)
+      for (const auto& v : mesh.node_velocity) v_max = std::max(v_max, v.norm());
     for (double tau : mesh.reference_dt) tau_max = std::max(tau_max, tau);
     margin_ = options_.margin > 0 ? options_.margin : 4.0 * h;
     const double reach = r_max + 1.5 * h, travel = v_max * tau_max;
-    halo_ = p.size() > 0 ? 2.0 * reach + 2.0 * travel + margin_ : 0.0;
+    halo_ = p.size() > 0 || fem_contact_ ? 2.0 * reach + 2.0 * travel + margin_ : 0.0;
     window_ = reach + 0.5 * margin_ + travel;
   } else {
     // Contact acts below R_i + R_j <= 2 R_max, and its kinematic time-step bound looks at the
@@ -124,6 +134,10 @@ Decomposition::Decomposition(const MpiContext& mpi, Model& global, EffectFactory
         halo_ = cells + margin_;
       }
   }
+  // A coupled model whose FEM bodies meet each other's faces: the local mesh also holds every
+  // element within that reach (as with mass points above) of the complete items' slab, and the
+  // migration watches the complete nodes too.
+  if (coupled_ && fem_contact_) halo_ = std::max(halo_, 2.0 * 1.5 * h + margin_);
   partition();
 }
 
@@ -379,6 +393,11 @@ void Decomposition::partition() {
     if (e->changes_whole_model() && !changes_whole_model_)
       throw RuntimeFailure("effect '" + std::string(e->name()) + "' changes the whole model: the decomposition needs "
                            "the global model's simulation (DecompositionOptions::global_simulation)");
+  for (const auto& e : sim_->effects())
+    if (e->name() == "fem_contact" && !fem_contact_)
+      throw RuntimeFailure(
+          "effect 'fem_contact' needs a halo of elements around each slab: the decomposition needs the "
+          "global model's simulation (DecompositionOptions::global_simulation)");
   if (changes_whole_model_) sim_->defer_whole_model_changes();
   if (!debris_) {
     evaluated_flag_.assign(local_to_global_.size(), 0);
@@ -402,10 +421,17 @@ void Decomposition::partition() {
   // spatial halo to leave).
   partition_position_.clear();
   watched_.clear();
+  watched_nodes_.clear();
   if (!debris_) {
     for (std::size_t l = 0; l < local_to_global_.size(); ++l)
       if (complete[static_cast<std::size_t>(local_to_global_[l])]) watched_.push_back(l);
     for (std::size_t l : watched_) partition_position_.push_back(local_->particles.position[l][axis_]);
+    if (fem_contact_)
+      for (std::size_t l = 0; l < node_to_global_.size(); ++l)
+        if (complete_node[static_cast<std::size_t>(node_to_global_[l])]) {
+          watched_nodes_.push_back(l);
+          partition_position_.push_back(local_->mesh.node_position[l][axis_]);
+        }
   } else if (halo_ > 0) {
     for (std::size_t l : owned_nodes_) partition_position_.push_back(local_->mesh.node_position[l][axis_]);
   }
@@ -470,7 +496,7 @@ std::vector<Index> Decomposition::partition_mesh(Model& model, const std::vector
   // With mass points also every element with a node within the contact halo of the slab.
   auto near_slab = [&](Index a) {
     const double c = gm.node_position[static_cast<std::size_t>(a)][axis_];
-    return debris_ && halo_ > 0 && c >= slab_lo_ - halo_ && c <= slab_hi_ + halo_;
+    return (debris_ || fem_contact_) && halo_ > 0 && c >= slab_lo_ - halo_ && c <= slab_hi_ + halo_;
   };
   for (std::size_t e = 0; e < gm.element_count(); ++e) {
     const auto& h = gm.hex8[e];
@@ -546,6 +572,17 @@ std::vector<Index> Decomposition::partition_mesh(Model& model, const std::vector
     lm.contact_offset.push_back(gm.contact_offset[k]);
     if (dashpots) lm.contact_dashpot.push_back(gm.contact_dashpot[k]);
   }
+  // Node pairs on uncovered faces of local nodes and elements (sorted: local order is global order).
+  lm.node_contact_pair.clear();
+  lm.node_contact_offset.clear();
+  for (std::size_t k = 0; k < gm.node_contact_pair.size(); ++k) {
+    const auto [node, slot] = gm.node_contact_pair[k];
+    const Index n = node_to_local[static_cast<std::size_t>(node)];
+    const Index e = element_to_local[static_cast<std::size_t>(slot / 6)];
+    if (n == none || e == none) continue;
+    lm.node_contact_pair.push_back({n, e * 6 + slot % 6});
+    lm.node_contact_offset.push_back(gm.node_contact_offset[k]);
+  }
   // The ties of the local particles, in global order (the coupling sums a node's terms in
   // that order); their elements and nodes are local (above).
   auto& lc = model.coupling;
@@ -619,6 +656,8 @@ std::array<double, 2> Decomposition::largest_displacements() const {
   };
   if (!debris_) {
     for (std::size_t k = 0; k < watched_.size(); ++k) add(local_->particles.position[watched_[k]], k);
+    for (std::size_t k = 0; k < watched_nodes_.size(); ++k)
+      add(local_->mesh.node_position[watched_nodes_[k]], watched_.size() + k);
     return {up, down};
   }
   if (partition_position_.empty()) return {up, down};
@@ -678,6 +717,13 @@ Decomposition::Snapshot Decomposition::pack_owned() const {
     mine.pair_offset.push_back(lm.contact_offset[k]);
     mine.pair_dashpot.push_back(k < lm.contact_dashpot.size() ? lm.contact_dashpot[k] : 0.0);
   }
+  for (std::size_t k = 0; k < lm.node_contact_pair.size(); ++k) {
+    const auto [node, slot] = lm.node_contact_pair[k];
+    if (!owned_node_flag_[static_cast<std::size_t>(node)]) continue;
+    mine.node_pair.push_back(node_to_global_[static_cast<std::size_t>(node)]);
+    mine.node_pair.push_back(element_to_global_[static_cast<std::size_t>(slot / 6)] * 6 + slot % 6);
+    mine.node_pair_offset.push_back(lm.node_contact_offset[k]);
+  }
   mine.stable_dt = lm.stable_dt;
   return mine;
 }
@@ -709,6 +755,13 @@ void Decomposition::unpack_into_global(const Snapshot& all) {
     gm.contact_offset.push_back(all.pair_offset[k]);
     gm.contact_dashpot.push_back(all.pair_dashpot[k]);
   }
+  gm.node_contact_pair.clear();
+  gm.node_contact_offset.clear();
+  for (std::size_t k = 0; k < all.node_pair_offset.size(); ++k) {
+    gm.node_contact_pair.push_back({all.node_pair[2 * k], all.node_pair[2 * k + 1]});
+    gm.node_contact_offset.push_back(all.node_pair_offset[k]);
+  }
+  gm.sort_node_contact_pairs();
   global_.time = local_->time;
   global_.step = local_->step;
 }
@@ -716,10 +769,9 @@ void Decomposition::unpack_into_global(const Snapshot& all) {
 // Every rank's snapshot on every rank (all) or on root (gather).
 Decomposition::Snapshot Decomposition::collect(const Snapshot& mine, bool all) const {
   auto join = [&](const auto& v) { return all ? mpi_.all_gather(v) : mpi_.gather(v); };
-  Snapshot out{join(mine.index),         join(mine.state),         join(mine.broken),
-               join(mine.node_index),    join(mine.node_state),    join(mine.element_index),
-               join(mine.element_state), join(mine.pair),          join(mine.pair_offset),
-               join(mine.pair_dashpot)};
+  Snapshot out{join(mine.index),       join(mine.state),         join(mine.broken),        join(mine.node_index),
+               join(mine.node_state),  join(mine.element_index), join(mine.element_state), join(mine.pair),
+               join(mine.pair_offset), join(mine.pair_dashpot),  join(mine.node_pair),     join(mine.node_pair_offset)};
   // The solid's stable step is the smallest of the ranks' (each holds true element steps).
   out.stable_dt = mpi_.min(mine.stable_dt);
   return out;

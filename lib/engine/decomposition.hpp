@@ -58,7 +58,8 @@ struct DecompositionOptions {
   // them instead of a fresh evaluation.
   bool forces_current = false;
   // The serial simulation of the global model: its effects that change the whole model
-  // (Effect::changes_whole_model: conversion) make those changes on the gathered state.
+  // (Effect::changes_whole_model: conversion) make those changes on the gathered state, and
+  // its effect `fem_contact` says that the local meshes need a spatial halo of elements.
   // Required when the local effects include such an effect.
   Simulation* global_simulation = nullptr;
 };
@@ -89,7 +90,8 @@ class Decomposition {
   // What a rank contributes to the global state: its owned particles, nodes and booked
   // elements (global index; the columns of core/state_columns.hpp), the global
   // indices of its broken bonds, the contact pairs of its owned mass points
-  // (Mesh::contact_pair), and the stable step of its solid.
+  // (Mesh::contact_pair) and of its owned nodes (Mesh::node_contact_pair), and the stable step
+  // of its solid.
   struct Snapshot {
     std::vector<std::int64_t> index;
     std::vector<double> state;
@@ -101,6 +103,8 @@ class Decomposition {
     std::vector<std::int64_t> pair;     // mass-point pairs of owned points: point, element * 6 + face
     std::vector<double> pair_offset;
     std::vector<double> pair_dashpot;   // N, the pairs' dashpot forces
+    std::vector<std::int64_t> node_pair;  // node pairs of owned nodes: node, element * 6 + face
+    std::vector<double> node_pair_offset;
     double stable_dt = 0;
   };
   // This rank's part of the current state, to be gathered later (the last good state of a run
@@ -188,10 +192,12 @@ class Decomposition {
   double margin_ = 0, halo_ = 0;
   bool debris_ = false;                       // a mesh whose particles are mass points (slabs of nodes)
   bool coupled_ = false;                      // a mesh and DEM particles (slabs of both, ties)
+  bool fem_contact_ = false;                  // FEM bodies meet each other's faces: a spatial halo of elements
   bool changes_whole_model_ = false;          // an effect changes the whole model (conversion)
   double held_stable_dt_ = 0;                 // > 0: the stable step found before this step's whole-model change
   std::int64_t whole_model_changes_ = 0;
   std::vector<std::size_t> watched_;          // local particles whose displacement triggers a migration
+  std::vector<std::size_t> watched_nodes_;    // and local nodes (a coupled model with fem_contact)
   std::vector<double> cut_;                   // per rank: where its slab begins on the axis
   double slab_lo_ = 0, slab_hi_ = 0;          // range of this rank's owned items on the axis
   double window_ = 0;                         // mass points within it of the slab are evaluated here

@@ -17,6 +17,7 @@
 #include "fem/artificial_viscosity.hpp"
 #include "fem/eos.hpp"
 #include "fem/erosion.hpp"
+#include "fem/fem_contact.hpp"
 #include "fem/fem_elastic.hpp"
 #include "fem/hourglass.hpp"
 #include "fem/inference.hpp"
@@ -56,6 +57,8 @@ const std::vector<EffectEntry>& effect_table() {
       {"masspoint_contact", "penalty contact of debris mass points with exterior element faces",
        fem::needs_masspoint_contact, [](Model& m) { return std::make_unique<fem::MasspointContact>(m); },
        {"fem_elastic"}},
+      {"fem_contact", "penalty contact between the exterior faces of different FEM bodies (node to face, both ways)",
+       fem::needs_fem_contact, [](Model& m) { return std::make_unique<fem::FemContact>(m); }, {"fem_elastic"}},
       // Coupling (lib/coupling, docs/coupling.md). Last among the force effects: it moves the
       // bond forces of tied particles onto the FEM nodes after everything else has added its own.
       {"coupling", "FEM-DEM ties: hybrid points (a), support (b) and virtual (c) particles", coupling::needs_coupling,

@@ -59,4 +59,17 @@ bool needs_masspoint_contact(const Model& model) {
   return needs_fem(model) && (has_masspoints(model) || has_dem_particles(model));
 }
 
+bool needs_fem_contact(const Model& model) {
+  const auto& mesh = model.mesh;
+  std::int32_t first = -1;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e) {
+    if (mesh.eroded[e]) continue;
+    if (first < 0)
+      first = mesh.element_body[e];
+    else if (mesh.element_body[e] != first)
+      return true;
+  }
+  return false;
+}
+
 }  // namespace shard::fem

@@ -10,8 +10,9 @@
 namespace shard::fem {
 
 // The FEM effects, in effect-table order.
-inline constexpr std::array<std::string_view, 7> effect_names = {
-    "fem_elastic", "plasticity", "eos", "artificial_viscosity", "hourglass", "erosion", "masspoint_contact"};
+inline constexpr std::array<std::string_view, 8> effect_names = {"fem_elastic",          "plasticity", "eos",
+                                                                 "artificial_viscosity", "hourglass",  "erosion",
+                                                                 "masspoint_contact",    "fem_contact"};
 
 bool needs_fem(const Model& model);                // a mesh with live elements
 bool needs_plasticity(const Model& model);         // an element material with Johnson–Cook constants
@@ -24,5 +25,7 @@ bool needs_erosion(const Model& model);
 // A mesh, and particles of a masspoints body or of a DEM body (every DEM particle not tied to
 // the mesh meets the exterior FEM faces through `masspoint_contact`, as mass points do).
 bool needs_masspoint_contact(const Model& model);
+// Live elements of two or more FEM bodies (whose surfaces may meet).
+bool needs_fem_contact(const Model& model);
 
 }  // namespace shard::fem

@@ -9,58 +9,6 @@
 
 namespace shard::fem {
 
-namespace {
-
-// Closest point of triangle (a, b, c) to p as barycentric weights (Ericson, "Real-Time
-// Collision Detection", §5.1.5).
-std::array<double, 3> closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  Vec3 ab = b - a, ac = c - a, ap = p - a;
-  double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return {1, 0, 0};
-  Vec3 bp = p - b;
-  double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return {0, 1, 0};
-  double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-    double v = d1 / (d1 - d3);
-    return {1 - v, v, 0};
-  }
-  Vec3 cp = p - c;
-  double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return {0, 0, 1};
-  double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-    double w = d2 / (d2 - d6);
-    return {1 - w, 0, w};
-  }
-  double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-    return {0, 1 - w, w};
-  }
-  double denom = 1.0 / (va + vb + vc);
-  double v = vb * denom, w = vc * denom;
-  return {1 - v - w, v, w};
-}
-
-// The stable step of one row of a contact's stiffness and damping (K, C summed over the pairs
-// of a point or node of mass m): by Gershgorin its frequencies are w^2 <= 2 K / m (a pair's
-// weights sum to 1 on either side), and central differences keep a damped oscillator of
-// frequency w and damping ratio z = C / (2 sqrt(K m)) stable for dt <= (2 / w) (sqrt(1 + z^2) - z).
-double row_dt(double m, double stiffness, double damping) {
-  const double w = std::sqrt(2.0 * stiffness / m), z = damping / (2.0 * std::sqrt(stiffness * m));
-  return 2.0 / w * (std::sqrt(1 + z * z) - z);
-}
-
-}  // namespace
-
-// k = f_s K A^2 / V on the reference element (A^2 / V = h for a cube of edge h), so a face
-// does not stiffen as its element is crushed.
-double MasspointContact::face_stiffness(const Mesh& mesh, const Face& face) const {
-  const auto& mat = solid_->materials[static_cast<std::size_t>(mesh.element_material[face.element])];
-  return penalty_scale * mat.bulk_modulus * std::cbrt(solid_->reference_volume[face.element]);
-}
-
 // The share of an impact's heat that stays in the wall. In the shock of two half-spaces the
 // pressure P is the same on either side and each material's specific internal energy rises by
 // half its particle velocity squared (Rankine–Hugoniot), so the target is heated at the rate
@@ -76,7 +24,7 @@ double MasspointContact::heating_share(const Model& model, std::size_t point, st
 }
 
 MasspointContact::MasspointContact(Model& model)
-    : solid_(attach_solid(model)), damping_ratio_(model.run.masspoint_damping) {
+    : solid_(attach_solid(model)), surface_(model.mesh), damping_ratio_(model.run.masspoint_damping) {
   for (const auto& m : model.materials)
     point_impedance_.push_back(m.youngs_modulus > 0 && m.density > 0 ? std::sqrt(m.density * m.bulk_modulus()) : 0.0);
   for (const auto& interface : model.coupling.interfaces) coupled_.push_back({interface.dem_body, interface.fem_body});
@@ -88,7 +36,6 @@ MasspointContact::MasspointContact(Model& model)
     mesh_lo_ = mesh_lo_.cwiseMin(x);
     mesh_hi_ = mesh_hi_.cwiseMax(x);
   }
-  build_face_table(model);
   rebuild_surface(model);
 }
 
@@ -115,52 +62,8 @@ bool MasspointContact::blocked(const Model& model, std::size_t point, std::size_
   return std::binary_search(coupled_.begin(), coupled_.end(), key);
 }
 
-void MasspointContact::build_face_table(const Model& model) {
-  const auto& mesh = model.mesh;
-  // Every face of every element, keyed by its sorted nodes and grouped by key (built once:
-  // erosion removes elements but never adds faces).
-  struct Entry {
-    std::array<Index, 4> key;
-    std::uint32_t slot;  // element * 6 + local face
-  };
-  std::vector<Entry> all(mesh.element_count() * 6);
-  for (std::size_t e = 0; e < mesh.element_count(); ++e)
-    for (int f = 0; f < 6; ++f) {
-      auto& entry = all[e * 6 + static_cast<std::size_t>(f)];
-      for (int k = 0; k < 4; ++k) entry.key[k] = mesh.hex8[e][hex8_faces[f][k]];
-      std::sort(entry.key.begin(), entry.key.end());
-      entry.slot = static_cast<std::uint32_t>(e * 6 + static_cast<std::size_t>(f));
-    }
-  std::sort(all.begin(), all.end(),
-            [](const Entry& a, const Entry& b) { return a.key != b.key ? a.key < b.key : a.slot < b.slot; });
-  face_slot_.resize(all.size());
-  group_start_.clear();
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    if (i == 0 || all[i].key != all[i - 1].key) group_start_.push_back(static_cast<std::uint32_t>(i));
-    face_slot_[i] = all[i].slot;
-  }
-  group_start_.push_back(static_cast<std::uint32_t>(all.size()));
-}
-
 void MasspointContact::rebuild_surface(const Model& model) {
-  const auto& mesh = model.mesh;
-  // A face is exterior when exactly one live element holds it.
-  faces_.clear();
-  for (std::size_t g = 0; g + 1 < group_start_.size(); ++g) {
-    std::uint32_t live = 0, slot = 0;
-    for (std::uint32_t i = group_start_[g]; i < group_start_[g + 1]; ++i)
-      if (!mesh.eroded[face_slot_[i] / 6]) {
-        ++live;
-        slot = face_slot_[i];
-      }
-    if (live != 1) continue;
-    Face face;
-    face.element = slot / 6;
-    face.slot = slot;
-    face.uncovered = group_start_[g + 1] - group_start_[g] > 1;
-    for (int k = 0; k < 4; ++k) face.node[k] = mesh.hex8[face.element][hex8_faces[slot % 6][k]];
-    faces_.push_back(face);
-  }
+  surface_.rebuild(model.mesh);
   surface_version_ = solid_->topology_version;
 }
 
@@ -269,6 +172,7 @@ bool MasspointContact::after_step(Model& model, double dt) {
 }
 
 void MasspointContact::find_contacts(Model& model) {
+  const auto& faces = surface_.faces();
   auto& mesh = model.mesh;
   auto& p = model.particles;
   pair_energy_.clear();
@@ -301,14 +205,14 @@ void MasspointContact::find_contacts(Model& model) {
   mesh_lo_ = Vec3::Constant(std::numeric_limits<double>::infinity());
   mesh_hi_ = -mesh_lo_;
   face_radius_ = 0;
-  face_centroid_.resize(faces_.size());
-  face_extent_.assign(faces_.size(), 0.0);
-  for (std::size_t k = 0; k < faces_.size(); ++k) {
+  face_centroid_.resize(faces.size());
+  face_extent_.assign(faces.size(), 0.0);
+  for (std::size_t k = 0; k < faces.size(); ++k) {
     Vec3 c = Vec3::Zero();
-    for (Index n : faces_[k].node) c += mesh.node_position[static_cast<std::size_t>(n)];
+    for (Index n : faces[k].node) c += mesh.node_position[static_cast<std::size_t>(n)];
     c *= 0.25;
     face_centroid_[k] = c;
-    for (Index n : faces_[k].node) {
+    for (Index n : faces[k].node) {
       const Vec3& x = mesh.node_position[static_cast<std::size_t>(n)];
       face_extent_[k] = std::max(face_extent_[k], (x - c).norm());
       mesh_lo_ = mesh_lo_.cwiseMin(x);
@@ -316,7 +220,7 @@ void MasspointContact::find_contacts(Model& model) {
     }
     face_radius_ = std::max(face_radius_, face_extent_[k]);
   }
-  if (points_.empty() || faces_.empty()) return;
+  if (points_.empty() || faces.empty()) return;
   // The mass points that can touch the surface, and the region they span.
   double r_max = 0;
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
@@ -337,7 +241,7 @@ void MasspointContact::find_contacts(Model& model) {
   hi.array() += reach;
   centroid_.clear();
   near_face_.clear();
-  for (std::size_t k = 0; k < faces_.size(); ++k) {
+  for (std::size_t k = 0; k < faces.size(); ++k) {
     const Vec3& c = face_centroid_[k];
     if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) continue;
     centroid_.push_back(c);
@@ -363,7 +267,7 @@ void MasspointContact::find_contacts(Model& model) {
   std::array<double, 2> point_row{0, 0};                    // sum of k and c over the point's pairs
   std::vector<std::pair<Index, std::array<double, 2>>> node_rows;  // w k and w c per pair and node
   auto bound_point_and_its_nodes = [&](double m) {
-    pair_dt_ = std::min(pair_dt_, row_dt(m, point_row[0], point_row[1]));
+    pair_dt_ = std::min(pair_dt_, contact_row_dt(m, point_row[0], point_row[1]));
     std::sort(node_rows.begin(), node_rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (std::size_t a = 0; a < node_rows.size();) {
       std::array<double, 2> sum{0, 0};
@@ -373,7 +277,7 @@ void MasspointContact::find_contacts(Model& model) {
         sum[1] += node_rows[b].second[1];
       }
       const double m_node = mesh.node_mass[static_cast<std::size_t>(node_rows[a].first)];
-      if (sum[0] > 0) pair_dt_ = std::min(pair_dt_, row_dt(m_node, sum[0], sum[1]));
+      if (sum[0] > 0) pair_dt_ = std::min(pair_dt_, contact_row_dt(m_node, sum[0], sum[1]));
       a = b;
     }
   };
@@ -394,7 +298,7 @@ void MasspointContact::find_contacts(Model& model) {
     });
     std::sort(candidates_.begin(), candidates_.end());
     for (std::size_t candidate : candidates_) {
-      const Face& face = faces_[candidate];
+      const SurfaceFace& face = faces[candidate];
       const Vec3* corner[4];
       for (int c = 0; c < 4; ++c) corner[c] = &mesh.node_position[static_cast<std::size_t>(face.node[c])];
       // The two triangles (0 1 2) and (0 2 3); the one that penetrates deeper acts.
@@ -454,7 +358,7 @@ void MasspointContact::find_contacts(Model& model) {
         continue;
       }
       depth_[i] = std::max(depth_[i], best_depth);
-      const double k = face_stiffness(mesh, face);
+      const double k = face_stiffness(*solid_, mesh, face.element);
       // The normal dashpot on the approach speed relative to the face's closest point (its
       // velocity and mass interpolated by the barycentric weights), never pulling the point in.
       // The first evaluation of a restarted run takes the pair's dashpot of the saved state:
@@ -514,15 +418,16 @@ void MasspointContact::find_contacts(Model& model) {
 }
 
 double MasspointContact::stable_dt(const Model& model) const {
+  const auto& faces = surface_.faces();
   double dt = pair_dt_;
   const auto& p = model.particles;
   const auto& mesh = model.mesh;
-  if (faces_.empty() || face_centroid_.size() != faces_.size()) return dt;  // no evaluation yet
+  if (faces.empty() || face_centroid_.size() != faces.size()) return dt;  // no evaluation yet
   // Kinematic bound for the booked mass points that could reach a face within two of its
   // element's reference time steps: first those within reach of the surface's bounding box,
   // then face by face.
   double tau_max = 0;
-  for (const auto& f : faces_) tau_max = std::max(tau_max, mesh.reference_dt[f.element]);
+  for (const auto& f : faces) tau_max = std::max(tau_max, mesh.reference_dt[f.element]);
   std::vector<std::size_t> moving;
   double reach_max = 0;
   for (std::size_t i : points_) {
@@ -550,14 +455,14 @@ double MasspointContact::stable_dt(const Model& model) const {
     grid.for_each_near(x, [&](std::int32_t k) {
       if (in_contact) return;
       const auto face = static_cast<std::size_t>(k);
-      if (blocked(model, i, faces_[face].element)) return;
-      const double reach = p.radius[i] + 2.0 * speed * mesh.reference_dt[faces_[face].element] + face_extent_[face];
+      if (blocked(model, i, faces[face].element)) return;
+      const double reach = p.radius[i] + 2.0 * speed * mesh.reference_dt[faces[face].element] + face_extent_[face];
       if ((face_centroid_[face] - x).squaredNorm() > reach * reach) return;
       reaches = true;
       double m = p.mass[i];
-      for (Index n : faces_[face].node) m = std::min(m, mesh.node_mass[static_cast<std::size_t>(n)]);
-      const double k_face = face_stiffness(mesh, faces_[face]);
-      dt = std::min(dt, row_dt(m, k_face, 2.0 * damping_ratio_ * std::sqrt(k_face * m)));
+      for (Index n : faces[face].node) m = std::min(m, mesh.node_mass[static_cast<std::size_t>(n)]);
+      const double k_face = face_stiffness(*solid_, mesh, faces[face].element);
+      dt = std::min(dt, contact_row_dt(m, k_face, 2.0 * damping_ratio_ * std::sqrt(k_face * m)));
     });
     if (reaches) dt = std::min(dt, 0.25 * p.radius[i] / speed);
   }

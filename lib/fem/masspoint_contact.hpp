@@ -64,6 +64,7 @@
 #include "dem/neighbour_grid.hpp"
 #include "engine/effect.hpp"
 #include "fem/solid.hpp"
+#include "fem/surface.hpp"
 
 namespace shard::fem {
 
@@ -87,20 +88,10 @@ class MasspointContact : public Effect {
   void report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const override;
   void restore(const std::vector<EnergyTerm>& terms, const std::vector<Counter>& counters) override;
 
-  [[nodiscard]] std::size_t exterior_faces() const { return faces_.size(); }
+  [[nodiscard]] std::size_t exterior_faces() const { return surface_.faces().size(); }
   [[nodiscard]] const std::vector<std::size_t>& masspoints() const { return points_; }
 
-  static constexpr double penalty_scale = 1.0;  // f_s
-
  private:
-  struct Face {
-    std::array<Index, 4> node;  // outward order
-    std::size_t element;
-    std::uint32_t slot;         // element * 6 + local face
-    bool uncovered;             // shared with an eroded element: exposed by erosion
-  };
-  [[nodiscard]] double face_stiffness(const Mesh& mesh, const Face& face) const;  // N/m, the penalty k
-  void build_face_table(const Model& model);
   void rebuild_surface(const Model& model);
   // The sphere-face penetrations at the current positions: forces, pair_energy_, contacts_, pushes_.
   void find_contacts(Model& model);
@@ -116,9 +107,7 @@ class MasspointContact : public Effect {
   std::size_t selected_particles_ = 0;                // particles when points_ was selected
   std::int64_t selected_revision_ = -1;               // Coupling::revision then
   std::vector<std::array<std::int32_t, 2>> coupled_;  // sorted (DEM body, FEM body) of the interfaces
-  std::vector<Face> faces_;               // the exterior surface
-  std::vector<std::uint32_t> face_slot_;  // element * 6 + local face, grouped by shared face
-  std::vector<std::uint32_t> group_start_;
+  ExteriorSurface surface_;
   std::int64_t surface_version_ = -1;
   dem::NeighbourGrid grid_;
   std::vector<Vec3> centroid_;        // of the faces near mass points, for the grid

@@ -377,6 +377,10 @@ void write_mesh(h5::File& f, const Mesh& m) {
     f.write("/mesh/contact_offset", m.contact_offset);
     f.write("/mesh/contact_dashpot", m.contact_dashpot);
   }
+  if (!m.node_contact_pair.empty()) {
+    f.write("/mesh/node_contact_pair", m.node_contact_pair);
+    f.write("/mesh/node_contact_offset", m.node_contact_offset);
+  }
 }
 
 void read_mesh(const h5::File& f, Mesh& m) {
@@ -424,6 +428,17 @@ void read_mesh(const h5::File& f, Mesh& m) {
           static_cast<std::size_t>(m.contact_pair[k][1]) >= 6 * ne || !(m.contact_offset[k] >= 0))
         throw InputError(f.path().string() + ": dataset '/mesh/contact_pair' row " + std::to_string(k) +
                          " names no face of the mesh or has a negative '/mesh/contact_offset'");
+  }
+  if (f.exists("/mesh/node_contact_pair")) {
+    std::size_t np = f.rows("/mesh/node_contact_pair");
+    read_column(f, "/mesh/node_contact_pair", m.node_contact_pair, np);
+    read_column(f, "/mesh/node_contact_offset", m.node_contact_offset, np);
+    for (std::size_t k = 0; k < np; ++k)
+      if (m.node_contact_pair[k][0] < 0 || static_cast<std::size_t>(m.node_contact_pair[k][0]) >= nn ||
+          m.node_contact_pair[k][1] < 0 || static_cast<std::size_t>(m.node_contact_pair[k][1]) >= 6 * ne ||
+          !(m.node_contact_offset[k] >= 0))
+        throw InputError(f.path().string() + ": dataset '/mesh/node_contact_pair' row " + std::to_string(k) +
+                         " names no node or face of the mesh or has a negative '/mesh/node_contact_offset'");
   }
   if (f.has_attr("/mesh", "stable_dt"))
     m.stable_dt = checked_attr(f, "/mesh", "stable_dt", positive_finite, "positive and finite");

@@ -98,6 +98,36 @@ TEST(CoupleRanks, AnUnstableCoupledRunStopsWithExit3OnEveryRank) {
   fs::remove_all(model.parent_path());
 }
 
+// Two FEM bodies meeting across the cut (tests/data/mpi_fem_contact.yaml): the node-to-face
+// pairs, the elements eroded under the sphere and the pairs on the faces they uncover
+// (/mesh/node_contact_pair, with their offsets) are the same on one and two ranks and after a
+// 2-rank restart from a 1-rank checkpoint.
+TEST(CoupleRanks, FemBodiesInContactAcrossTheCutWriteTheSameModel) {
+  auto model = scratch("fem-contact-model.h5");
+  ASSERT_EQ(
+      run((tools / "shard-discretize").string() + " tests/data/mpi_fem_contact.yaml --quiet -o " + model.string()), 0);
+  auto [one, two, again] = run_on_one_and_two_ranks("shard-couple", "fem-contact", model.string(), "0.5 us");
+  {
+    // The case exercises what crosses the rank boundary: contact on both sides of x = 0 and
+    // erosion under the sphere.
+    auto f = io::open_shard_file(two);
+    EXPECT_EQ(f.attr_int("/run", "ranks"), 2);
+    EXPECT_GT(f.read<double>("/history/fem_contacts").back(), 4.0);
+    EXPECT_GT(f.read<double>("/history/eroded_elements").back(), 10.0);
+  }
+  for (const auto& other : {two, again}) {
+    expect_same_mesh(one, other);
+    auto a = io::open_shard_file(one);
+    auto b = io::open_shard_file(other);
+    ASSERT_EQ(a.exists("/mesh/node_contact_pair"), b.exists("/mesh/node_contact_pair"));
+    if (a.exists("/mesh/node_contact_pair")) {
+      expect_same_datasets<std::array<std::int64_t, 2>>(a, b, {"/mesh/node_contact_pair"});
+      expect_same_datasets<double>(a, b, {"/mesh/node_contact_offset"});
+    }
+  }
+  fs::remove_all(model.parent_path());
+}
+
 INSTANTIATE_TEST_SUITE_P(Variants, CoupleRanks,
                          ::testing::Values(Case{"c", ""}, Case{"b", "--set variant=b"},
                                            Case{"a", "--set variant=a --set s=0.1mm --set seeds=1"}),

@@ -20,16 +20,6 @@ using namespace shard::mpitest;
 
 namespace {
 
-void expect_same_plate(const fs::path& a_path, const fs::path& b_path) {
-  auto a = io::open_shard_file(a_path);
-  auto b = io::open_shard_file(b_path);
-  expect_same_datasets<Vec3>(a, b, {"/mesh/node_position", "/mesh/node_velocity"});
-  expect_same_datasets<double>(a, b, {"/mesh/plastic_strain", "/mesh/internal_energy"});
-  expect_same_datasets<std::array<double, 6>>(a, b, {"/mesh/stress"});
-  expect_same_datasets<std::uint8_t>(a, b, {"/mesh/eroded"});
-  expect_same_history(a, b);
-}
-
 TEST(PlateRanks, OneAndTwoRanksWriteTheSamePlate) {
   auto model = scratch("plate-model.h5");
   ASSERT_EQ(run((tools / "shard-discretize").string() + " tests/data/mpi_plate.yaml --quiet -o " + model.string()), 0);
@@ -46,8 +36,8 @@ TEST(PlateRanks, OneAndTwoRanksWriteTheSamePlate) {
     for (double e : strain) largest = std::max(largest, e);
     EXPECT_GT(largest, 0.5);
   }
-  expect_same_plate(one, two);
-  expect_same_plate(one, again);
+  expect_same_mesh(one, two);
+  expect_same_mesh(one, again);
   fs::remove_all(model.parent_path());
 }
 
@@ -108,7 +98,7 @@ TEST(PlateRanks, DebrisAcrossTheSlabBoundaryGivesTheSamePlate) {
     EXPECT_GT(right, 0);
   }
   for (const auto& other : {two, again}) {
-    expect_same_plate(one, other);
+    expect_same_mesh(one, other);
     auto a = io::open_shard_file(one), b = io::open_shard_file(other);
     expect_same_datasets<Vec3>(a, b, {"/particles/position", "/particles/velocity"});
   }
@@ -121,7 +111,7 @@ TEST(PlateRanks, DebrisAcrossTheSlabBoundaryGivesTheSamePlate) {
       "shard-plate", "heated", heated_model.string() + " --debris " + debris.string(), "0.25 us");
   EXPECT_GT(io::open_shard_file(hot2).read<double>("/history/impact_heat").back(), 0.1);
   for (const auto& other : {hot2, hot_again}) {
-    expect_same_plate(hot1, other);
+    expect_same_mesh(hot1, other);
     auto a = io::open_shard_file(hot1), b = io::open_shard_file(other);
     expect_same_datasets<Vec3>(a, b, {"/particles/position", "/particles/velocity"});
   }

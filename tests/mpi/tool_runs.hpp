@@ -83,6 +83,17 @@ inline void expect_same_history(const h5::File& a, const h5::File& b) {
   }
 }
 
+// The mesh state (nodes, element state) and /history of two files are the same bits.
+inline void expect_same_mesh(const fs::path& a_path, const fs::path& b_path) {
+  auto a = io::open_shard_file(a_path);
+  auto b = io::open_shard_file(b_path);
+  expect_same_datasets<Vec3>(a, b, {"/mesh/node_position", "/mesh/node_velocity"});
+  expect_same_datasets<double>(a, b, {"/mesh/plastic_strain", "/mesh/internal_energy"});
+  expect_same_datasets<std::array<double, 6>>(a, b, {"/mesh/stress"});
+  expect_same_datasets<std::uint8_t>(a, b, {"/mesh/eroded"});
+  expect_same_history(a, b);
+}
+
 // The three runs of a case of `tool`: one rank with a checkpoint every `checkpoint_every`,
 // two ranks, two ranks from the one-rank checkpoint; returns the three outputs.
 inline std::array<fs::path, 3> run_on_one_and_two_ranks(const std::string& tool, const std::string& name,

@@ -23,3 +23,4 @@ shard_test(fem_taylor_bar SOURCES fem_taylor_bar.cpp DEPS shard_fem shard_effect
 shard_test(fem_taylor_bar_slow SOURCES fem_taylor_bar.cpp DEPS shard_fem shard_effects shard_materials
            LABELS verification slow)
 target_compile_definitions(fem_taylor_bar_slow PRIVATE SHARD_SLOW_VARIANT=1)
+shard_test(fem_body_contact SOURCES fem_body_contact.cpp DEPS shard_geometry shard_effects LABELS verification)
