@@ -139,9 +139,9 @@ struct Mesh {
   std::vector<std::array<std::int64_t, 2>> contact_pair;
   std::vector<double> contact_offset;
   std::vector<double> contact_dashpot;
-  // FEM body contact on faces that erosion uncovered (fem_contact): (node, element * 6 + local
-  // face) of each node behind such a face at the last force evaluation, sorted, and the initial
-  // depth not pushed back (m).
+  // FEM body contact (fem_contact): (node, element * 6 + local face) of each node behind a face
+  // of another body at the last force evaluation, sorted, and the part of its depth not pushed
+  // back (m).
   std::vector<std::array<std::int64_t, 2>> node_contact_pair;
   std::vector<double> node_contact_offset;
   // Stiffness-form hourglass control (docs/fem.md): per element the hourglass generalized

@@ -164,17 +164,20 @@ void FemContact::find_contacts(Model& model) {
         }
       }
       if (!std::isfinite(pair_inside)) continue;
-      if (f.uncovered) {
-        // A face that erosion uncovered may find the node already behind it: the part of that
-        // depth beyond what the node pushed at the previous evaluation is not pushed back
-        // (the offset, never more than the present depth), so the node goes on pushing the new
-        // face as hard as it pushed the old one and the exposure injects no energy.
+      {
+        // Where the node was not behind the face at the previous evaluation and is now deeper
+        // than it could have come through the face's front in one step (a quarter of g_max,
+        // the kinematic bound) and than it pushed before, it came from the side, from another
+        // face, or the face was uncovered by erosion under it: the part of the depth beyond
+        // that is not pushed back (the offset, never more than the present depth), so the node
+        // goes on pushing as hard as before and the new pair injects no energy.
         const std::array<std::int64_t, 2> key{static_cast<std::int64_t>(n), static_cast<std::int64_t>(f.slot)};
         const auto it = std::lower_bound(previous_key.begin(), previous_key.end(), key);
+        const double entry = f.uncovered ? 0.0 : 0.25 * depth_limit_[face];
         const double offset =
             it != previous_key.end() && *it == key
                 ? std::min(previous_offset[static_cast<std::size_t>(it - previous_key.begin())], pair.depth)
-                : std::max(0.0, pair.depth - pushed_depth(n));
+                : std::max(0.0, pair.depth - std::max(pushed_depth(n), entry));
         mesh.node_contact_pair.push_back(key);
         mesh.node_contact_offset.push_back(offset);
         pair.depth -= offset;
@@ -197,7 +200,7 @@ void FemContact::find_contacts(Model& model) {
   }
   pushed_depth_.assign(mesh.node_count(), 0.0);
   for (const auto& pair : pairs_) pushed_depth_[pair.node] = pair.depth;
-  // The uncovered-face pairs sorted by (node, face) for the next evaluation's look-up.
+  // The pairs sorted by (node, face) for the next evaluation's look-up.
   mesh.sort_node_contact_pairs();
   // The forces, and the stiffness rows of the booked pairs for the step (each node's sum over
   // the pairs it takes part in: k as the node behind the face, w_i k as a corner).

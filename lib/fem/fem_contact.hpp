@@ -14,6 +14,12 @@
 // meets the faces of a body one of its own faces belongs to, so bodies joined by shared nodes
 // meet each other away from the joint only through nodes of their own; a body folding onto
 // itself is not treated (its nodes pass its own faces).
+// A pair that begins deeper than a node can come through a face's front in one step (a quarter
+// of g_max, the kinematic bound below) and than the node pushed before (a face that erosion
+// uncovered under it, a face it reached from the side or from a neighbouring face) starts with
+// an offset, the part of the depth beyond that, which is not pushed back (f = k (g - offset),
+// the offset never above the depth): the node goes on pushing as hard as before and the new
+// pair injects no energy. The pairs and offsets are state (Mesh::node_contact_pair).
 // k is the penalty stiffness of masspoint_contact (fem/surface.hpp). The contact is elastic:
 // what colliding structures dissipate, their elements dissipate. The stored energy
 // sum k g^2 / 2 is the ledger term `fem_contact`; a pair that ends with the node inside (past

@@ -1,4 +1,5 @@
-# MPI tests: each program runs under mpirun at 1 and 2 ranks (label mpi).
+# MPI tests: each program runs under mpirun at 1, 2, 3 and 4 ranks (label mpi; oversubscribed
+# on a 2-core machine).
 set(SHARD_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 
 function(shard_mpi_test name)
@@ -7,7 +8,7 @@ function(shard_mpi_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest shard_warnings)
   target_compile_definitions(${name} PRIVATE SHARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              SHARD_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  foreach(ranks 1 2)
+  foreach(ranks 1 2 3 4)
     add_test(NAME ${name}_np${ranks}
              COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe ${MPIEXEC_NUMPROC_FLAG} ${ranks} $<TARGET_FILE:${name}>
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

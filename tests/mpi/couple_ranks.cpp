@@ -100,13 +100,19 @@ TEST(CoupleRanks, AnUnstableCoupledRunStopsWithExit3OnEveryRank) {
 
 // Two FEM bodies meeting across the cut (tests/data/mpi_fem_contact.yaml): the node-to-face
 // pairs, the elements eroded under the sphere and the pairs on the faces they uncover
-// (/mesh/node_contact_pair, with their offsets) are the same on one and two ranks and after a
-// 2-rank restart from a 1-rank checkpoint.
+// (/mesh/node_contact_pair, with their offsets) are the same on one, two and four ranks and
+// after a 2-rank restart from a 1-rank checkpoint.
 TEST(CoupleRanks, FemBodiesInContactAcrossTheCutWriteTheSameModel) {
   auto model = scratch("fem-contact-model.h5");
   ASSERT_EQ(
       run((tools / "shard-discretize").string() + " tests/data/mpi_fem_contact.yaml --quiet -o " + model.string()), 0);
   auto [one, two, again] = run_on_one_and_two_ranks("shard-couple", "fem-contact", model.string(), "0.5 us");
+  // And on four ranks (slabs of 3 mm: a rank's halo reaches past its neighbours' slabs).
+  const auto four = scratch("fem-contact4.h5");
+  EXPECT_EQ(run(mpirun(4) + (tools / "shard-couple").string() + " --quiet " + model.string() + " -o " + four.string(),
+                "fem-contact4.txt"),
+            0)
+      << read_text(scratch("fem-contact4.txt"));
   {
     // The case exercises what crosses the rank boundary: contact on both sides of x = 0 and
     // erosion under the sphere.
@@ -115,7 +121,7 @@ TEST(CoupleRanks, FemBodiesInContactAcrossTheCutWriteTheSameModel) {
     EXPECT_GT(f.read<double>("/history/fem_contacts").back(), 4.0);
     EXPECT_GT(f.read<double>("/history/eroded_elements").back(), 10.0);
   }
-  for (const auto& other : {two, again}) {
+  for (const auto& other : {two, again, four}) {
     expect_same_mesh(one, other);
     auto a = io::open_shard_file(one);
     auto b = io::open_shard_file(other);

@@ -1,6 +1,6 @@
 // Domain decomposition (docs/parallel.md): a sphere hitting a plate across the slab boundary
 // at 3 km/s, advanced by the plain serial Simulation on rank 0 and by the decomposition on
-// every rank of the run (mpirun -np 1 and -np 2). Positions, velocities, broken bonds and
+// every rank of the run (mpirun -np 1 to -np 4). Positions, velocities, broken bonds and
 // the kinetic energy must be bit-identical: the decomposition only changes which rank
 // evaluates a particle, never the operations or their order (no tolerance to justify).
 #include <gtest/gtest.h>

@@ -24,3 +24,5 @@ shard_test(fem_taylor_bar_slow SOURCES fem_taylor_bar.cpp DEPS shard_fem shard_e
            LABELS verification slow)
 target_compile_definitions(fem_taylor_bar_slow PRIVATE SHARD_SLOW_VARIANT=1)
 shard_test(fem_body_contact SOURCES fem_body_contact.cpp DEPS shard_geometry shard_effects LABELS verification)
+shard_test(fem_body_contact_slow SOURCES fem_body_contact.cpp DEPS shard_geometry shard_effects LABELS verification slow)
+target_compile_definitions(fem_body_contact_slow PRIVATE SHARD_SLOW_VARIANT=1)

@@ -9,10 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <string>
 
 #include "engine/registry.hpp"
 #include "engine/simulation.hpp"
+#include "fem/hex8.hpp"
 #include "geometry/discretize.hpp"
 #include "io/scene.hpp"
 
@@ -146,11 +148,11 @@ TEST(FemBodyContact, BarsOfDifferentMeshesExchangeTheirSpeeds) {
   expect_saint_venant(collide("0.5 mm", "0.3333 mm"), "0.5 mm on 0.333 mm elements");
 }
 
-// A 1 mm aluminium sphere at 800 m/s onto an aluminium plate (effects auto: plasticity, EOS,
-// viscosity, hourglass, erosion and fem_contact): elements erode under the sphere and the
-// faces they uncover meet nodes already behind them. The sphere is stopped, momentum is
-// conserved, and the exposures inject no energy: the contact's released energy is what
-// leaving pairs carry away, not what arriving ones bring.
+// A 1 mm aluminium sphere at SPEED (800 m/s; 5 and 7 km/s in the slow build) onto an aluminium
+// plate (effects auto: plasticity, EOS, viscosity, hourglass, erosion and fem_contact):
+// elements erode under the sphere and the faces they uncover meet nodes already behind them.
+// At 800 m/s the sphere is stopped, momentum is conserved, and the exposures inject no energy:
+// the contact's released energy is what leaving pairs carry away, not what arriving ones bring.
 const char* sphere_scene = R"(version: 1
 name: fem_sphere_on_plate
 materials:
@@ -166,17 +168,46 @@ bodies:
     material: al
     shape: {type: sphere, center: [0.05 mm, 0.1 mm, 0.53 mm], radius: 0.5 mm}
     spacing: 0.125 mm
-    velocity: [0, 0, -800 m/s]
+    velocity: [0, 0, -SPEED]
 effects: auto
 run: {t_end: 1.5 us}
 )";
 
-TEST(FemBodyContact, ASphereErodingThePlateIsStoppedWithoutEnergyFromTheUncoveredFaces) {
-  auto parsed = io::parse_scene_text(sphere_scene, "fem_sphere_on_plate.yaml");
+// The node-face pairs of /mesh/node_contact_pair whose face an eroded element shares.
+std::size_t pairs_on_uncovered_faces(const Mesh& mesh) {
+  auto face_nodes = [&](std::size_t e, int f) {
+    std::array<Index, 4> key;
+    for (int k = 0; k < 4; ++k) key[k] = mesh.hex8[e][fem::hex8_faces[f][k]];
+    std::sort(key.begin(), key.end());
+    return key;
+  };
+  std::set<std::array<Index, 4>> eroded_faces;
+  for (std::size_t e = 0; e < mesh.element_count(); ++e)
+    if (mesh.eroded[e])
+      for (int f = 0; f < 6; ++f) eroded_faces.insert(face_nodes(e, f));
+  std::size_t count = 0;
+  for (const auto& [node, slot] : mesh.node_contact_pair)
+    count += eroded_faces.count(face_nodes(static_cast<std::size_t>(slot / 6), static_cast<int>(slot % 6)));
+  return count;
+}
+
+struct Strike {
+  double eroded = 0;                                         // elements eroded at the end
+  std::size_t uncovered_pairs = 0;                           // most pairs on uncovered faces at once
+  double ball_before = 0, ball_after = 0;                    // N s, the sphere's z momentum
+  double momentum_error = 0;                                 // |p1 - p0| / sum |m v|
+  double ledger_error = 0;                                   // worst |E - E0| / E0
+  double least_released = 0, most_released = 0, energy = 0;  // J
+};
+
+Strike strike(const std::string& speed) {
+  std::string text = sphere_scene;
+  text.replace(text.find("SPEED"), 5, speed);
+  auto parsed = io::parse_scene_text(text, "fem_sphere_on_plate.yaml");
   Model model = geometry::discretize(parsed, materials::load_library(materials::default_library_path()));
   const auto names = select_effects(model);
-  ASSERT_NE(std::find(names.begin(), names.end(), "fem_contact"), names.end());
-  ASSERT_NE(std::find(names.begin(), names.end(), "erosion"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "fem_contact"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "erosion"), names.end());
   Simulation sim(model, create_effects(model, names));
   sim.compute_forces();
   const auto& mesh = model.mesh;
@@ -195,36 +226,61 @@ TEST(FemBodyContact, ASphereErodingThePlateIsStoppedWithoutEnergyFromTheUncovere
     return std::make_pair(p, scale);
   };
   const auto [p0, scale] = momentum(false);
-  const double ball0 = momentum(true).first[2], e0 = sim.ledger().total();
-  double ledger_error = 0, most_released = 0, least_released = 0;
-  std::size_t uncovered_pairs = 0;
+  Strike s;
+  s.ball_before = momentum(true).first[2];
+  s.energy = sim.ledger().total();
   while (model.time < model.run.t_end) {
     sim.step(sim.choose_dt());
     const double released = sim.ledger().value("fem_contact_released");
-    ledger_error = std::max(ledger_error, std::abs(sim.ledger().total() - e0) / e0);
-    most_released = std::max(most_released, released);
-    least_released = std::min(least_released, released);
-    uncovered_pairs = std::max(uncovered_pairs, mesh.node_contact_pair.size());
+    s.ledger_error = std::max(s.ledger_error, std::abs(sim.ledger().total() - s.energy) / s.energy);
+    s.most_released = std::max(s.most_released, released);
+    s.least_released = std::min(s.least_released, released);
+    s.uncovered_pairs = std::max(s.uncovered_pairs, pairs_on_uncovered_faces(mesh));
   }
-  const double ball1 = momentum(true).first[2];
+  s.eroded = sim.ledger().value("eroded_elements");
+  s.ball_after = momentum(true).first[2];
+  s.momentum_error = (momentum(false).first - p0).norm() / scale;
   std::printf(
-      "eroded %g, uncovered pairs %zu at most, ball p_z %.4g -> %.4g N s, |dp| %.2g, ledger %.3g, released %.3g "
-      "to %.3g of %.4g J\n",
-      sim.ledger().value("eroded_elements"), uncovered_pairs, ball0, ball1, (momentum(false).first - p0).norm() / scale,
-      ledger_error, least_released, most_released, e0);
+      "%s: eroded %g, uncovered pairs %zu at most, ball p_z %.4g -> %.4g N s, |dp| %.2g, ledger %.3g, "
+      "released %.3g to %.3g of %.4g J\n",
+      speed.c_str(), s.eroded, s.uncovered_pairs, s.ball_before, s.ball_after, s.momentum_error, s.ledger_error,
+      s.least_released, s.most_released, s.energy);
+  return s;
+}
+
+TEST(FemBodyContact, ASphereErodingThePlateIsStoppedWithoutEnergyFromTheUncoveredFaces) {
+  const Strike s = strike("800 m/s");
   // The case exercises the exposures it is about.
-  EXPECT_GT(sim.ledger().value("eroded_elements"), 10);
-  EXPECT_GT(uncovered_pairs, 0u);
+  EXPECT_GT(s.eroded, 10);
+  EXPECT_GT(s.uncovered_pairs, 0u);
   // Stopped: the sphere keeps less than a tenth of its downward momentum (measured 0.031).
-  EXPECT_GT(ball1, 0.1 * ball0);
-  EXPECT_LT((momentum(false).first - p0).norm(), 1e-12 * scale);
-  EXPECT_LT(ledger_error, 0.01);
+  EXPECT_GT(s.ball_after, 0.1 * s.ball_before);
+  EXPECT_LT(s.momentum_error, 1e-12);
+  EXPECT_LT(s.ledger_error, 0.01);
   // No energy from the uncovered faces: the released term never goes below -0.1 % of the
   // impact energy (measured 0; without the offsets it falls to -2.4 %), and what leaving pairs
   // release stays below 2 % (measured 0.7 %).
-  EXPECT_GT(least_released, -1e-3 * e0);
-  EXPECT_LT(most_released, 0.02 * e0);
+  EXPECT_GT(s.least_released, -1e-3 * s.energy);
+  EXPECT_LT(s.most_released, 0.02 * s.energy);
 }
+
+#ifdef SHARD_SLOW_VARIANT
+// The hard cases: the same sphere at 5 and 7 km/s (it perforates), at the default dt_safety,
+// finishes with the ledger within 1 % (measured 0.42 % and 0.36 %); the pairs that begin beside
+// or behind a face start with their offsets, so the contact creates at most 3 % of the impact
+// energy at jumps of its pairs (measured 1.9 % and 0.1 %; without those offsets 31 % and 44 %).
+class FemBodyContactHard : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(FemBodyContactHard, ASphereAtHypervelocityKeepsTheLedger) {
+  const Strike s = strike(GetParam());
+  EXPECT_GT(s.eroded, 100);
+  EXPECT_LT(s.momentum_error, 1e-12);
+  EXPECT_LT(s.ledger_error, 0.01);
+  EXPECT_GT(s.least_released, -0.03 * s.energy);
+}
+
+INSTANTIATE_TEST_SUITE_P(Speeds, FemBodyContactHard, ::testing::Values("5 km/s", "7 km/s"));
+#endif
 
 }  // namespace
 }  // namespace shard
