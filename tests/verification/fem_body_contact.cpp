@@ -21,6 +21,8 @@
 namespace shard {
 namespace {
 
+// The slow build (fem_body_contact_slow) runs the hard cases at the end only.
+#ifndef SHARD_SLOW_VARIANT
 // Two 10 x 1 x 1 mm aluminium bars (nu = 0) of 0.5 mm elements, 0.01 mm apart along x; the
 // left one at 10 m/s (contact stress rho c v / 2 = 68 MPa: elastic); SPACING_LEFT and
 // SPACING_RIGHT set the bars' element sizes (unequal: the nodes of one do not face the other's).
@@ -148,6 +150,8 @@ TEST(FemBodyContact, BarsOfDifferentMeshesExchangeTheirSpeeds) {
   expect_saint_venant(collide("0.5 mm", "0.3333 mm"), "0.5 mm on 0.333 mm elements");
 }
 
+#endif
+
 // A 1 mm aluminium sphere at SPEED (800 m/s; 5 and 7 km/s in the slow build) onto an aluminium
 // plate (effects auto: plasticity, EOS, viscosity, hourglass, erosion and fem_contact):
 // elements erode under the sphere and the faces they uncover meet nodes already behind them.
@@ -248,6 +252,7 @@ Strike strike(const std::string& speed) {
   return s;
 }
 
+#ifndef SHARD_SLOW_VARIANT
 TEST(FemBodyContact, ASphereErodingThePlateIsStoppedWithoutEnergyFromTheUncoveredFaces) {
   const Strike s = strike("800 m/s");
   // The case exercises the exposures it is about.
@@ -264,7 +269,7 @@ TEST(FemBodyContact, ASphereErodingThePlateIsStoppedWithoutEnergyFromTheUncovere
   EXPECT_LT(s.most_released, 0.02 * s.energy);
 }
 
-#ifdef SHARD_SLOW_VARIANT
+#else
 // The hard cases: the same sphere at 5 and 7 km/s (it perforates), at the default dt_safety,
 // finishes with the ledger within 1 % (measured 0.42 % and 0.36 %); the pairs that begin beside
 // or behind a face start with their offsets, so the contact creates at most 3 % of the impact
