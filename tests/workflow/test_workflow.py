@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Workflow test: lint the Snakefile, run the test case end to end into a scratch folder,
 check what it produced, then check by dry runs that single stages rerun as documented
-(docs/workflows.md, "Rerun triggers").
+(docs/workflows.md, "Rerun triggers"); and run a coupled case (solver: couple) end to end.
 
 Usage: test_workflow.py BUILD_DIR SCRATCH_DIR
 """
@@ -141,6 +141,28 @@ def reruns(scratch, build):
           f"a changed plate option reruns the plate, its report and the case report only: {sorted(jobs)}")
 
 
+def coupled_case(scratch, build):
+    """The coupled solver as a workflow stage (solver: couple): the wave of seed Fig. 4 through
+    the FEM-DEM interface (config/wave.yaml), end to end, and its tracer report against the 1D
+    wave (first arrival x / c_L and the plateau of the 20 m/s load; within 5 %, the bound of the
+    FEM wave-bar test: the front spreads over a few elements and particles)."""
+    wave = scratch / "wave"
+    run = snakemake(wave, build, "--quiet", config=PROJECT / "workflows" / "config" / "wave.yaml")
+    check(run.returncode == 0, "the coupled wave case (solver: couple) runs end to end")
+    if run.returncode != 0:
+        return
+    result = wave / "results" / "wave" / "default"
+    with h5py.File(result / "couple.h5", "r") as f:
+        check(f.attrs["stage"] == "coupled" and f["/run"].attrs["ranks"] == 1, "couple.h5 is shard-couple's output")
+    report = (result / "report" / "tracers.md").read_text()
+    row = re.search(r"\| probe \| [\d.]+ \| ([\d.]+) / ([\d.]+) \| ([\d.]+) \|", report)
+    check(row is not None, "the tracer report tabulates the probe")
+    if row:
+        measured, analytic, plateau = (float(g) for g in row.groups())
+        check(abs(measured / analytic - 1) < 0.05, f"first arrival {measured} us against x / c_L = {analytic} us")
+        check(abs(plateau / 20.0 - 1) < 0.05, f"plateau {plateau} m/s against the 20 m/s load")
+
+
 def main():
     build, scratch = Path(sys.argv[1]).resolve(), Path(sys.argv[2]).resolve()
     shutil.rmtree(scratch, ignore_errors=True)
@@ -151,6 +173,7 @@ def main():
     if run.returncode == 0:
         outputs(scratch)
         reruns(scratch, build)
+    coupled_case(scratch, build)
     print(f"workflow: {'all checks passed' if not failures else f'{len(failures)} check(s) failed'}")
     sys.exit(1 if failures else 0)
 
