@@ -49,16 +49,6 @@ void FemContact::rebuild_surface(const Model& model) {
     node_bodies_.push_back(node_body[k].second);
   }
   body_start_.push_back(static_cast<std::uint32_t>(node_bodies_.size()));
-  // g_max = V0 / (2 A) of each face's element, A the face's area now.
-  depth_limit_.resize(faces.size());
-  for (std::size_t k = 0; k < faces.size(); ++k) {
-    const auto& x = mesh.node_position;
-    const auto& f = faces[k].node;
-    const Vec3 diagonal = (x[static_cast<std::size_t>(f[2])] - x[static_cast<std::size_t>(f[0])])
-                              .cross(x[static_cast<std::size_t>(f[3])] - x[static_cast<std::size_t>(f[1])]);
-    const double area = 0.5 * diagonal.norm();
-    depth_limit_[k] = area > 0 ? 0.5 * solid_->reference_volume[faces[k].element] / area : 0.0;
-  }
 }
 
 void FemContact::add_forces(Model& model) {
@@ -89,31 +79,34 @@ void FemContact::find_contacts(Model& model) {
   previous_offset.swap(mesh.node_contact_offset);
   auto pushed_depth = [&](std::size_t node) { return node < pushed_depth_.size() ? pushed_depth_[node] : 0.0; };
   pair_dt_ = std::numeric_limits<double>::infinity();
+  // Per face at the present positions (so that nothing depends on when the surface was last
+  // rebuilt, which differs between ranks): centroid, extent, area vector and g_max = V0 / (2 A);
+  // and each surface node's outward normal, the sum of its faces' area vectors.
+  const auto& position = mesh.node_position;
   centroid_.resize(faces.size());
   extent_.assign(faces.size(), 0.0);
+  depth_limit_.resize(faces.size());
+  node_normal_.assign(surface_node_.size(), Vec3::Zero());
   reach_ = 0;
   for (std::size_t k = 0; k < faces.size(); ++k) {
+    const auto& f = faces[k].node;
     Vec3 c = Vec3::Zero();
-    for (Index n : faces[k].node) c += mesh.node_position[static_cast<std::size_t>(n)];
+    for (Index n : f) c += position[static_cast<std::size_t>(n)];
     centroid_[k] = 0.25 * c;
-    for (Index n : faces[k].node)
-      extent_[k] = std::max(extent_[k], (mesh.node_position[static_cast<std::size_t>(n)] - centroid_[k]).norm());
-    reach_ = std::max(reach_, extent_[k] + depth_limit_[k]);
-  }
-  if (faces.empty()) return;
-  grid_.build(centroid_, reach_);
-  // Each surface node's outward normal: the sum of its faces' area vectors.
-  node_normal_.assign(surface_node_.size(), Vec3::Zero());
-  for (const auto& face : faces) {
-    const auto& x = mesh.node_position;
+    for (Index n : f) extent_[k] = std::max(extent_[k], (position[static_cast<std::size_t>(n)] - centroid_[k]).norm());
     const Vec3 area =
-        0.5 * (x[static_cast<std::size_t>(face.node[2])] - x[static_cast<std::size_t>(face.node[0])])
-                  .cross(x[static_cast<std::size_t>(face.node[3])] - x[static_cast<std::size_t>(face.node[1])]);
-    for (Index n : face.node) {
+        0.5 * (position[static_cast<std::size_t>(f[2])] - position[static_cast<std::size_t>(f[0])])
+                  .cross(position[static_cast<std::size_t>(f[3])] - position[static_cast<std::size_t>(f[1])]);
+    const double a = area.norm();
+    depth_limit_[k] = a > 0 ? 0.5 * solid_->reference_volume[faces[k].element] / a : 0.0;
+    reach_ = std::max(reach_, extent_[k] + depth_limit_[k]);
+    for (Index n : f) {
       const auto s = std::lower_bound(surface_node_.begin(), surface_node_.end(), static_cast<std::size_t>(n));
       node_normal_[static_cast<std::size_t>(s - surface_node_.begin())] += area;
     }
   }
+  if (faces.empty()) return;
+  grid_.build(centroid_, reach_);
   for (std::size_t s = 0; s < surface_node_.size(); ++s) {
     const std::size_t n = surface_node_[s];
     const Vec3 x = mesh.node_position[n];
