@@ -271,9 +271,9 @@ TEST(FemBodyContact, ASphereErodingThePlateIsStoppedWithoutEnergyFromTheUncovere
 
 #else
 // The hard cases: the same sphere at 5 and 7 km/s (it perforates), at the default dt_safety,
-// finishes with the ledger within 1 % (measured 0.42 % and 0.36 %); the pairs that begin beside
+// finishes with the ledger within 1 % (measured 0.40 % and 0.34 %); the pairs that begin beside
 // or behind a face start with their offsets, so the contact creates at most 3 % of the impact
-// energy at jumps of its pairs (measured 1.9 % and 0.1 %; without those offsets 31 % and 44 %).
+// energy at jumps of its pairs (measured 2.3 % and 0.6 %; without those offsets 31 % and 44 %).
 class FemBodyContactHard : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(FemBodyContactHard, ASphereAtHypervelocityKeepsTheLedger) {
