@@ -49,6 +49,12 @@ void FemContact::rebuild_surface(const Model& model) {
     node_bodies_.push_back(node_body[k].second);
   }
   body_start_.push_back(static_cast<std::uint32_t>(node_bodies_.size()));
+  face_slot_.resize(faces.size());
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    for (int v = 0; v < 4; ++v)
+      face_slot_[k][v] = static_cast<std::uint32_t>(
+          std::lower_bound(surface_node_.begin(), surface_node_.end(), static_cast<std::size_t>(faces[k].node[v])) -
+          surface_node_.begin());
 }
 
 void FemContact::add_forces(Model& model) {
@@ -100,14 +106,30 @@ void FemContact::find_contacts(Model& model) {
     const double a = area.norm();
     depth_limit_[k] = a > 0 ? 0.5 * solid_->reference_volume[faces[k].element] / a : 0.0;
     reach_ = std::max(reach_, extent_[k] + depth_limit_[k]);
-    for (Index n : f) {
-      const auto s = std::lower_bound(surface_node_.begin(), surface_node_.end(), static_cast<std::size_t>(n));
-      node_normal_[static_cast<std::size_t>(s - surface_node_.begin())] += area;
-    }
+    for (std::uint32_t s : face_slot_[k]) node_normal_[s] += area;
   }
   if (faces.empty()) return;
   grid_.build(centroid_, reach_);
+  // The nodes within reach of another body's faces (their bounding box widened by the reach);
+  // the others have no candidate and are skipped here and in the time-step bound.
+  std::vector<Vec3> lo(model.bodies.size(), Vec3::Constant(std::numeric_limits<double>::infinity()));
+  std::vector<Vec3> hi(model.bodies.size(), -lo.front());
+  for (const auto& face : faces)
+    for (Index n : face.node) {
+      const auto b = static_cast<std::size_t>(mesh.element_body[face.element]);
+      lo[b] = lo[b].cwiseMin(position[static_cast<std::size_t>(n)]);
+      hi[b] = hi[b].cwiseMax(position[static_cast<std::size_t>(n)]);
+    }
+  near_other_.assign(surface_node_.size(), 0);
   for (std::size_t s = 0; s < surface_node_.size(); ++s) {
+    const Vec3& x = position[surface_node_[s]];
+    for (std::size_t b = 0; b < lo.size() && !near_other_[s]; ++b)
+      near_other_[s] = (x.array() >= lo[b].array() - reach_).all() && (x.array() <= hi[b].array() + reach_).all() &&
+                       !std::binary_search(node_bodies_.begin() + body_start_[s],
+                                           node_bodies_.begin() + body_start_[s + 1], static_cast<std::int32_t>(b));
+  }
+  for (std::size_t s = 0; s < surface_node_.size(); ++s) {
+    if (!near_other_[s]) continue;
     const std::size_t n = surface_node_[s];
     const Vec3 x = mesh.node_position[n];
     const auto own_first = node_bodies_.begin() + body_start_[s], own_last = node_bodies_.begin() + body_start_[s + 1];
@@ -280,7 +302,8 @@ double FemContact::stable_dt(const Model& model) const {
   double dt = pair_dt_;
   const auto& mesh = model.mesh;
   const auto& faces = surface_.faces();
-  if (faces.empty() || centroid_.size() != faces.size()) return dt;  // no evaluation yet
+  if (faces.empty() || centroid_.size() != faces.size() || near_other_.size() != surface_node_.size())
+    return dt;  // no evaluation yet
   // For a node within reach of another body's face (at the last evaluation's centroids): the
   // rows of the pair it would make, before it makes it (a node that entered a face by more
   // than about v / w in one step would be thrown back faster than it came), taken at 2 k on
@@ -289,7 +312,7 @@ double FemContact::stable_dt(const Model& model) const {
   // to the face's centroid per step.
   for (std::size_t s = 0; s < surface_node_.size(); ++s) {
     const std::size_t n = surface_node_[s];
-    if (!books_node(n)) continue;
+    if (!near_other_[s] || !books_node(n)) continue;
     const Vec3& x = mesh.node_position[n];
     const auto own_first = node_bodies_.begin() + body_start_[s], own_last = node_bodies_.begin() + body_start_[s + 1];
     grid_.for_each_near_position(x, [&](std::int32_t k, const Vec3& c) {

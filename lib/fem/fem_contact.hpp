@@ -87,11 +87,13 @@ class FemContact : public Effect {
   std::vector<std::size_t> surface_node_;  // sorted
   std::vector<std::uint32_t> body_start_;  // per surface node: its faces' bodies in node_bodies_
   std::vector<std::int32_t> node_bodies_;
+  std::vector<std::array<std::uint32_t, 4>> face_slot_;  // per face: its nodes' places in surface_node_
   std::vector<double> depth_limit_;  // g_max per face, m
   double reach_ = 0;                 // m, largest face extent + g_max
   dem::NeighbourGrid grid_;
   std::vector<Vec3> centroid_;     // per face, last evaluation
   std::vector<Vec3> node_normal_;  // per surface node: the sum of its faces' area vectors
+  std::vector<std::uint8_t> near_other_;  // per surface node: within reach of another body's faces
   std::vector<double> extent_;     // per face: centroid to farthest corner, last evaluation
   std::vector<std::size_t> candidates_;
   std::vector<Pair> pairs_, previous_pairs_;
