@@ -572,7 +572,7 @@ std::vector<Index> Decomposition::partition_mesh(Model& model, const std::vector
     lm.contact_offset.push_back(gm.contact_offset[k]);
     if (dashpots) lm.contact_dashpot.push_back(gm.contact_dashpot[k]);
   }
-  // Node pairs on uncovered faces of local nodes and elements (sorted: local order is global order).
+  // The node pairs of local nodes and elements (sorted: local order is global order).
   lm.node_contact_pair.clear();
   lm.node_contact_offset.clear();
   for (std::size_t k = 0; k < gm.node_contact_pair.size(); ++k) {

@@ -23,7 +23,24 @@ constexpr int triangle[2][3] = {{0, 1, 2}, {0, 2, 3}};
 // this, as on the triangle (see find_contacts).
 constexpr double plane_tolerance = 1e-6, edge_tolerance = 0.02;
 
+// The share of g_max a node may move relative to a face in one step (the kinematic bound), and
+// so the depth a pair can begin with through the face's front.
+constexpr double step_depth_share = 0.25;
+
 }  // namespace
+
+template <class F>
+void FemContact::for_each_face_in_reach(const Model& model, std::size_t s, const Vec3& x, F&& f) const {
+  const auto& faces = surface_.faces();
+  const auto own_first = node_bodies_.begin() + body_start_[s], own_last = node_bodies_.begin() + body_start_[s + 1];
+  grid_.for_each_near_position(x, [&](std::int32_t k, const Vec3& c) {
+    const auto face = static_cast<std::size_t>(k);
+    const double reach = extent_[face] + depth_limit_[face];
+    if ((c - x).squaredNorm() < reach * reach &&
+        !std::binary_search(own_first, own_last, model.mesh.element_body[faces[face].element]))
+      f(face);
+  });
+}
 
 FemContact::FemContact(Model& model) : solid_(attach_solid(model)), surface_(model.mesh) { rebuild_surface(model); }
 
@@ -132,15 +149,8 @@ void FemContact::find_contacts(Model& model) {
     if (!near_other_[s]) continue;
     const std::size_t n = surface_node_[s];
     const Vec3 x = mesh.node_position[n];
-    const auto own_first = node_bodies_.begin() + body_start_[s], own_last = node_bodies_.begin() + body_start_[s + 1];
     candidates_.clear();
-    grid_.for_each_near_position(x, [&](std::int32_t k, const Vec3& c) {
-      const auto face = static_cast<std::size_t>(k);
-      const double reach = extent_[face] + depth_limit_[face];
-      if ((c - x).squaredNorm() < reach * reach &&
-          !std::binary_search(own_first, own_last, mesh.element_body[faces[face].element]))
-        candidates_.push_back(face);
-    });
+    for_each_face_in_reach(model, s, x, [&](std::size_t face) { candidates_.push_back(face); });
     if (candidates_.empty()) continue;
     std::sort(candidates_.begin(), candidates_.end());
     Pair best{};
@@ -188,7 +198,7 @@ void FemContact::find_contacts(Model& model) {
         // goes on pushing as hard as before and the new pair injects no energy.
         const std::array<std::int64_t, 2> key{static_cast<std::int64_t>(n), static_cast<std::int64_t>(f.slot)};
         const auto it = std::lower_bound(previous_key.begin(), previous_key.end(), key);
-        const double entry = f.uncovered ? 0.0 : 0.25 * depth_limit_[face];
+        const double entry = f.uncovered ? 0.0 : step_depth_share * depth_limit_[face];
         const double offset =
             it != previous_key.end() && *it == key
                 ? std::min(previous_offset[static_cast<std::size_t>(it - previous_key.begin())], pair.depth)
@@ -217,10 +227,10 @@ void FemContact::find_contacts(Model& model) {
   for (const auto& pair : pairs_) pushed_depth_[pair.node] = pair.depth;
   // The pairs sorted by (node, face) for the next evaluation's look-up.
   mesh.sort_node_contact_pairs();
-  // The forces, and the stiffness rows of the booked pairs for the step (each node's sum over
-  // the pairs it takes part in: k as the node behind the face, w_i k as a corner).
-  // Each touched node's force before the pushes is kept, so that a rebuild after erosion gives
-  // the bits of a fresh evaluation on the new surface (as a restart makes).
+  // The forces (each touched node's force before the pushes kept, so that a rebuild after
+  // erosion gives the bits of a fresh evaluation on the new surface, as a restart makes), and
+  // the stiffness rows of the booked pairs for the step (each node's sum over the pairs it takes
+  // part in: k as the node behind the face, w_i k as a corner).
   before_.clear();
   ++evaluation_;
   node_seen_.resize(mesh.node_count(), -1);
@@ -313,14 +323,7 @@ double FemContact::stable_dt(const Model& model) const {
   for (std::size_t s = 0; s < surface_node_.size(); ++s) {
     const std::size_t n = surface_node_[s];
     if (!near_other_[s] || !books_node(n)) continue;
-    const Vec3& x = mesh.node_position[n];
-    const auto own_first = node_bodies_.begin() + body_start_[s], own_last = node_bodies_.begin() + body_start_[s + 1];
-    grid_.for_each_near_position(x, [&](std::int32_t k, const Vec3& c) {
-      const auto face = static_cast<std::size_t>(k);
-      const double reach = extent_[face] + depth_limit_[face];
-      if ((c - x).squaredNorm() >= reach * reach ||
-          std::binary_search(own_first, own_last, mesh.element_body[faces[face].element]))
-        return;
+    for_each_face_in_reach(model, s, mesh.node_position[n], [&](std::size_t face) {
       Vec3 face_velocity = Vec3::Zero();
       double m = mesh.node_mass[n];
       for (Index corner : faces[face].node) {
@@ -329,7 +332,7 @@ double FemContact::stable_dt(const Model& model) const {
       }
       dt = std::min(dt, contact_row_dt(m, 2.0 * face_stiffness(*solid_, mesh, faces[face].element), 0.0));
       const double speed = (mesh.node_velocity[n] - face_velocity).norm();
-      if (speed > 0) dt = std::min(dt, 0.25 * depth_limit_[face] / speed);
+      if (speed > 0) dt = std::min(dt, step_depth_share * depth_limit_[face] / speed);
     });
   }
   return dt;

@@ -28,9 +28,10 @@
 // the stored energy, the work being that of the two half kicks, exact for any sequence of
 // steps (as masspoint_contact books its own).
 // Time step: the rows of each pair's stiffness (the node k, face node i w_i k, summed per node
-// over the pairs it takes part in; Gershgorin, fem/surface.hpp), and a kinematic bound: a
-// surface node within reach of another body's face moves at most a quarter of that face's
-// g_max per step relative to the face, so no node passes the depth window in one step.
+// over the pairs it takes part in; Gershgorin, fem/surface.hpp); for a node within reach of
+// another body's face, the row of the pair it would make; and a kinematic bound: such a node
+// moves at most a quarter of that face's g_max per step relative to the face, so no node passes
+// the depth window in one step.
 // Order and scope (docs/parallel.md): the nodes meet their faces in node order and each node
 // its candidate faces in surface order; a rank evaluates every local surface node (its halo
 // holds every face an owned node or the faces of its owned nodes can meet), books the pairs of
@@ -62,9 +63,6 @@ class FemContact : public Effect {
   void report(const Model& model, std::vector<EnergyTerm>& terms, std::vector<Counter>& counters) const override;
   void restore(const std::vector<EnergyTerm>& terms, const std::vector<Counter>& counters) override;
 
-  // Node-face pairs in contact at the last evaluation (all local nodes).
-  [[nodiscard]] std::size_t pairs() const { return pairs_.size(); }
-
  private:
   struct Pair {
     std::size_t node;                   // the surface node behind the face
@@ -76,6 +74,10 @@ class FemContact : public Effect {
     double depth;                       // m
   };
   void rebuild_surface(const Model& model);
+  // Calls f(face) for each face of another body whose centroid (last evaluation) is within its
+  // extent and g_max of surface node s at x.
+  template <class F>
+  void for_each_face_in_reach(const Model& model, std::size_t s, const Vec3& x, F&& f) const;
   void find_contacts(Model& model);
   // Power of the pairs' forces at the present velocities over the booked nodes, term by term.
   void append_power(const Model& model, const std::vector<Pair>& pairs, std::vector<double>& out) const;

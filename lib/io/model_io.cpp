@@ -439,6 +439,7 @@ void read_mesh(const h5::File& f, Mesh& m) {
           !(m.node_contact_offset[k] >= 0))
         throw InputError(f.path().string() + ": dataset '/mesh/node_contact_pair' row " + std::to_string(k) +
                          " names no node or face of the mesh or has a negative '/mesh/node_contact_offset'");
+    m.sort_node_contact_pairs();  // the effect looks pairs up by (node, face)
   }
   if (f.has_attr("/mesh", "stable_dt"))
     m.stable_dt = checked_attr(f, "/mesh", "stable_dt", positive_finite, "positive and finite");
